@@ -117,13 +117,15 @@ class Layers:
     """Valid configurations of each target, flattened: ``configs[offsets[i]:offsets[i+1]]`` is target i's layer.
 
     ``angle`` and ``branch`` say which free-DoF angle and IK branch produced each configuration;
-    ``targets`` are the rows of the task file of the kept targets, ``skipped`` those with no valid configuration."""
+    ``targets`` are the task-file indices of the kept targets and ``rows`` their rows in the given Tasks;
+    ``skipped`` lists the task-file indices of targets with no valid configuration."""
 
     configs: np.ndarray
     offsets: np.ndarray
     angle: np.ndarray
     branch: np.ndarray
     targets: np.ndarray
+    rows: np.ndarray
     skipped: np.ndarray
     step: float
 
@@ -151,7 +153,7 @@ class Layers:
         sel = np.concatenate(pieces) if pieces else np.zeros(0, int)
         offsets = np.concatenate([[0], np.cumsum([len(p) for p in pieces])]).astype(int)
         return Layers(self.configs[sel], offsets, self.angle[sel], self.branch[sel], self.targets[rows],
-                      self.skipped, self.step)
+                      self.rows[rows], self.skipped, self.step)
 
 
 def compute_layers(tasks, robot, step: float = np.pi / 4, *, skip_unreachable: bool = False) -> Layers:
@@ -175,4 +177,5 @@ def compute_layers(tasks, robot, step: float = np.pi / 4, *, skip_unreachable: b
             f"{' …' if empty.size > 10 else ''}); pass skip_unreachable / --skip-unreachable to drop them", rows)
     keep = counts > 0
     offsets = np.concatenate([[0], np.cumsum(counts[keep])]).astype(int)
-    return Layers(Q[tgt, ang, br], offsets, angles[ang], br, tasks.indices[keep], tasks.indices[empty], float(step))
+    return Layers(Q[tgt, ang, br], offsets, angles[ang], br, tasks.indices[keep], np.flatnonzero(keep),
+                  tasks.indices[empty], float(step))

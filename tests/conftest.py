@@ -1,0 +1,23 @@
+"""Shared fixtures: the Airbus panel, the UR5 with drill in its scene, and its π/4 configuration layers."""
+import numpy as np
+import pytest
+
+from robotsp.ik import compute_layers
+from robotsp.robot import load_robot
+from robotsp.scene import default_scene
+from robotsp.tasks import airbus_panel
+
+
+@pytest.fixture(scope="session")
+def panel():
+    return airbus_panel()
+
+
+@pytest.fixture(scope="session")
+def ur5(panel):
+    return load_robot("ur5", default_scene(panel))
+
+
+@pytest.fixture(scope="session")
+def layers(panel, ur5):
+    return compute_layers(panel, ur5, np.pi / 4)
