@@ -13,8 +13,9 @@ class Solution:
     """A solved task sequence. ``order`` indexes the task file; ``configurations[i]`` is the robot
     configuration at target ``order[i]``; the tour starts and ends at ``home``.
 
-    ``trajectories`` (one per leg home→first, …, last→home) and ``execution_time`` exist once Step 3 ran;
-    ``failures`` lists legs that could not be planned, and then the solution is not ``complete``."""
+    ``trajectories`` (one per leg home→first, …, last→home; None for a leg that could not be planned) and
+    ``execution_time`` exist once Step 3 ran; ``failures`` lists the legs that failed, and then the solution
+    is not ``complete``."""
 
     method: str
     order: np.ndarray
@@ -89,7 +90,7 @@ class Solution:
         }
         if self.planned:
             d["segments"] = [
-                {"from": lbl[0], "to": lbl[1], "kind": kind, "duration": tr.duration}
+                {"from": lbl[0], "to": lbl[1], "kind": kind, "duration": None if tr is None else tr.duration}
                 for lbl, kind, tr in zip(self.leg_labels(), self.segment_kinds, self.trajectories)
             ]
             d["failures"] = [dict(f) for f in self.failures]

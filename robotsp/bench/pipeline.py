@@ -1,0 +1,31 @@
+"""RoboTSP Steps 1–2 on 245 holes at π/4 (IK + filtering, two_opt, DP), one core, CPU seconds."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from robotsp.methods import make_problem, solve
+from robotsp.robot import load_robot
+from robotsp.scene import default_scene
+from robotsp.tasks import airbus_panel
+
+
+def run(repeats: int = 3) -> list[str]:
+    tasks = airbus_panel()
+    robot = load_robot("ur5", default_scene(tasks), num_threads=1)
+    best = None
+    for _ in range(repeats):
+        t0 = time.process_time()
+        problem = make_problem(tasks, robot, step_size=np.pi / 4)
+        sol = solve(tasks, problem=problem, tsp="two_opt")
+        total = time.process_time() - t0
+        if best is None or total < best[0]:
+            best = (total, sol)
+    total, sol = best
+    ct = sol.cpu_time
+    return [
+        f"ik+filter {ct['ik']:.3f} s, tsp (two_opt) {ct['tsp']:.3f} s, sequence (DP) {ct['sequence']:.3f} s",
+        f"Steps 1-2 total {total:.3f} s CPU (goal <= 0.5 s; paper, i7 + OpenRAVE: several seconds)",
+        f"{sol.num_configurations} configurations, C-space cost (max_joint_diff) {sol.cspace_cost:.2f}",
+    ]

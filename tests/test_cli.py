@@ -1,0 +1,94 @@
+"""The command line: JSON output of solve and tsp, subsets, and one clear line for each bad input."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from robotsp.cli import main
+
+
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
+
+
+def test_solve_writes_json(tmp_path, panel):
+    """solve --no-plan writes the documented keys; order indexes the full file; every target is visited once."""
+    out = tmp_path / "s.json"
+    assert main(["solve", "--sample", "12", "--seed", "4", "--no-plan", "--out", str(out)]) == 0
+    d = json.loads(out.read_text())
+    for key in ("order", "configurations", "home", "cspace_cost", "num_configurations", "cpu_time", "execution_time"):
+        assert key in d
+    assert d["execution_time"] is None
+    assert set(d["cpu_time"]) >= {"ik", "tsp", "sequence"}
+    expected = panel.sample(12, seed=4).indices
+    assert sorted(d["order"]) == sorted(expected.tolist())
+    assert np.array(d["configurations"]).shape == (12, 6)
+
+
+def test_tsp_no_home_first_25_matches_paper_optimum(capsys):
+    """robotsp tsp --first 25 --solver exact --no-home proves the paper's 0.6354 m optimum."""
+    assert main(["tsp", "--first", "25", "--solver", "exact", "--no-home"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["optimal"] is True and abs(d["cost"] - 0.6354) < 5e-4
+    assert sorted(d["tour"]) == list(range(25))
+
+
+def test_tsp_with_home(capsys):
+    """With the home, the tour covers the targets (the home is implicit at both ends)."""
+    assert main(["tsp", "--first", "10", "--solver", "rnn"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["home"] is True and sorted(d["tour"]) == list(range(10)) and d["optimal"] is False
+
+
+@pytest.mark.parametrize("args, message", [
+    (["solve", "--tasks", "/nonexistent.csv", "--no-plan"], "does not exist"),
+    (["solve", "--step-size", "0", "--no-plan"], "--step-size 0"),
+    (["solve", "--step-size", "400", "--no-plan"], "--step-size 400"),
+    (["solve", "--tsp", "magic", "--no-plan"], "unknown TSP solver 'magic'"),
+    (["solve", "--metric", "taxicab", "--no-plan"], "unknown metric 'taxicab'"),
+    (["solve", "--robot", "ur7", "--no-plan"], "unknown robot 'ur7'"),
+    (["solve", "--method", "magic", "--no-plan"], "unknown method 'magic'"),
+    (["tsp", "--solver", "magic"], "unknown TSP solver 'magic'"),
+    (["tsp", "--first", "0"], "must be at least 1"),
+    (["tsp", "--first", "999"], "--first 999"),
+])
+def test_bad_input_one_line(args, message):
+    """Each bad input exits non-zero with a single line that names the problem."""
+    r = run_cli(*args)
+    assert r.returncode != 0
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1, r.stderr
+    assert message in lines[0]
+
+
+@pytest.mark.parametrize("body, message", [
+    ("x,y,z,dx,dy,dz\n0.57,0,0.4,0,0,0\n", "target 0 has a zero-length drilling direction"),
+    ("x,y,z,dx,dy,dz\n0.57,0,nan,1,0,0\n", "target 0 has a non-finite position"),
+    ("a,b,c\n1,2,3\n", "header must be"),
+])
+def test_bad_task_file_one_line(tmp_path, body, message):
+    """A bad task file (zero direction, NaN, wrong columns) exits non-zero with one line naming it."""
+    f = tmp_path / "t.csv"
+    f.write_text(body)
+    r = run_cli("solve", "--tasks", str(f), "--no-plan")
+    assert r.returncode != 0 and len(r.stderr.strip().splitlines()) == 1 and message in r.stderr
+
+
+def test_unreachable_target_one_line(tmp_path):
+    """An unreachable target is named in one line; --skip-unreachable solves the rest and lists it."""
+    f = tmp_path / "t.csv"
+    f.write_text("x,y,z,dx,dy,dz\n0.57,0,0.45,1,0,0\n0.57,0.05,0.45,1,0,0\n3,0,0.4,1,0,0\n")
+    r = run_cli("solve", "--tasks", str(f), "--no-plan")
+    assert r.returncode != 0 and "rows [2]" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    out = tmp_path / "s.json"
+    assert main(["solve", "--tasks", str(f), "--no-plan", "--skip-unreachable", "--out", str(out)]) == 0
+    d = json.loads(out.read_text())
+    assert d["skipped"] == [2] and sorted(d["order"]) == [0, 1]
+
+
+def test_panel_offset_moves_targets(tmp_path):
+    """--panel-offset moves the task set; a panel moved 3 m away is unreachable."""
+    r = run_cli("solve", "--first", "3", "--panel-offset", "3", "0", "0", "--no-plan")
+    assert r.returncode != 0 and "no valid configuration" in r.stderr
