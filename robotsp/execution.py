@@ -22,6 +22,8 @@ def execute(solution: Solution, robot, *, seed: int = 0, time_limit: float = 2.0
 
     A leg that cannot be planned is listed in ``failures`` with its two endpoints; the solution is then
     incomplete and has no execution time."""
+    if not solution.solved:
+        return solution
     path = solution.path
     labels = solution.leg_labels()
     w = robot.joint_weights

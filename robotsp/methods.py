@@ -7,7 +7,6 @@ from functools import cached_property
 
 import numpy as np
 
-from .errors import InputError
 from .ik import Layers, compute_layers
 from .metrics import METRICS, pairwise_cost
 from .registry import Registry
@@ -62,6 +61,15 @@ class Problem:
                         metric=self.metric, step_size=L.step, skipped=tuple(int(i) for i in L.skipped), **extra)
 
 
+    def unsolved(self, method: str, cpu_time: dict, **extra) -> Solution:
+        """A Solution saying the method produced no sequence (e.g. stopped by its time limit)."""
+        L = self.layers
+        return Solution(method=method, order=np.zeros(0, int), configurations=np.zeros((0, self.robot.dof)),
+                        home=self.home.copy(), cspace_cost=float("inf"), num_configurations=L.total,
+                        cpu_time={"ik": self.ik_time, **cpu_time}, metric=self.metric, step_size=L.step,
+                        skipped=tuple(int(i) for i in L.skipped), solved=False, **extra)
+
+
 def make_problem(tasks: Tasks, robot: Robot | None = None, *, step_size: float = np.pi / 4,
                  metric: str = "max_joint_diff", skip_unreachable: bool = False) -> Problem:
     """Compute every valid configuration of every target (timed as the ``ik`` stage)."""
@@ -99,3 +107,6 @@ def robotsp(problem: Problem, *, tsp: str = "two_opt", seed: int = 0, time_limit
     t2 = time.process_time()
     return problem.solution("robotsp", rows, best.choice, {"tsp": t1 - t0, "sequence": t2 - t1},
                             info={"tsp_solver": tsp, "tsp_cost": tour.cost, "tsp_optimal": tour.optimal})
+
+
+from . import baselines  # noqa: E402,F401  -- registers the paper's competitor methods

@@ -15,7 +15,7 @@ class Solution:
 
     ``trajectories`` (one per leg home→first, …, last→home; None for a leg that could not be planned) and
     ``execution_time`` exist once Step 3 ran; ``failures`` lists the legs that failed, and then the solution
-    is not ``complete``."""
+    is not ``complete``. ``solved`` is False when the method produced no sequence at all (a time limit)."""
 
     method: str
     order: np.ndarray
@@ -31,6 +31,7 @@ class Solution:
     trajectories: tuple = ()
     segment_kinds: tuple = ()
     failures: tuple = ()
+    solved: bool = True
 
     @property
     def planned(self) -> bool:
@@ -78,7 +79,8 @@ class Solution:
             "order": [int(i) for i in self.order],
             "configurations": np.asarray(self.configurations).tolist(),
             "home": np.asarray(self.home).tolist(),
-            "cspace_cost": float(self.cspace_cost),
+            "solved": self.solved,
+            "cspace_cost": float(self.cspace_cost) if np.isfinite(self.cspace_cost) else None,
             "metric": self.metric,
             "num_configurations": int(self.num_configurations),
             "step_size_deg": None if self.step_size is None else float(np.degrees(self.step_size)),

@@ -1,0 +1,40 @@
+"""RoboTSP Steps 1–3 (planning + time parameterisation): CPU time and task execution time vs number of holes."""
+from __future__ import annotations
+
+import time
+from collections import Counter
+
+import numpy as np
+
+from robotsp.execution import execute
+from robotsp.methods import make_problem, solve
+from robotsp.robot import load_robot
+from robotsp.scene import default_scene
+from robotsp.tasks import airbus_panel
+
+SIZES = (25, 50, 100, 150, 200, 245)
+PAPER_EXECUTION = (19.7, 36.1, 43.3, 54.9, 66.7, 78.6)  # s, Denso VS060
+
+
+def run() -> list[str]:
+    panel = airbus_panel()
+    robot = load_robot("ur5", default_scene(panel), num_threads=1)
+    t0 = time.process_time()
+    sol = execute(solve(panel, robot, step_size=np.pi / 4), robot, seed=0)
+    total = time.process_time() - t0
+    kinds = Counter(sol.segment_kinds)
+    ct = sol.cpu_time
+    lines = [
+        f"245 holes, pi/4: Steps 1-3 {total:.2f} s CPU incl. IK (goal <= 10 s; paper 22 s, i7 + OpenRAVE)",
+        "  stages: " + ", ".join(f"{k} {v:.3f} s" for k, v in ct.items()),
+        f"  legs: {kinds.get('straight', 0)} straight, {kinds.get('rrt_connect', 0)} RRT-Connect, "
+        f"{len(sol.failures)} failed of {len(sol.segment_kinds)} "
+        f"({100 * kinds.get('straight', 0) / len(sol.segment_kinds):.1f} % straight)",
+        "execution time by number of holes (random subsets, seed 0; ours UR5 + drill vs paper Denso VS060):",
+    ]
+    for n, paper in zip(SIZES, PAPER_EXECUTION):
+        tasks = panel if n == len(panel) else panel.sample(n, seed=0)
+        s = execute(solve(tasks, problem=make_problem(tasks, robot)), robot, seed=0)
+        et = "inf (incomplete)" if s.execution_time is None else f"{s.execution_time:6.1f} s"
+        lines.append(f"  n={n:3d}: {et}  (paper {paper} s)  CPU {s.total_cpu_time:.2f} s")
+    return lines
