@@ -156,6 +156,8 @@ def main(argv=None) -> int:
     except RobotspError as e:
         print(f"robotsp: error: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        return 0
     except OSError as e:
         print(f"robotsp: error: {e.strerror or e}: {e.filename or ''}".rstrip(": "), file=sys.stderr)
         return 2
