@@ -22,6 +22,7 @@ import numpy as np
 
 from .errors import InputError, RobotspError
 from .registry import Registry
+from .sequence import check_layers
 
 try:  # CPU time of reaped child processes (POSIX only)
     import resource
@@ -88,14 +89,7 @@ def build_gtsp(layers: Sequence[np.ndarray], home: np.ndarray, cost: Callable) -
     """
     home = np.asarray(home, dtype=float).reshape(-1)
     d = home.size
-    mats = []
-    for i, L in enumerate(layers):
-        L = np.asarray(L, dtype=float)
-        if L.ndim != 2 or L.shape[1] != d:
-            raise InputError(f"layer of target {i} must be an (m, {d}) array, got shape {L.shape}")
-        if L.shape[0] == 0:
-            raise InputError(f"target {i} has no candidate configuration (empty layer)")
-        mats.append(L)
+    mats = check_layers(layers, d)
     P = np.vstack([home[None, :], *mats])
     N = P.shape[0]
     D = np.asarray(cost(P, P), dtype=float)

@@ -44,6 +44,21 @@ def _block(cost: CostFn, A: np.ndarray, B: np.ndarray, what: str) -> np.ndarray:
     return C
 
 
+def check_layers(layers: Sequence[np.ndarray], d: int) -> list[np.ndarray]:
+    """The layers as float (m_i, d) arrays; InputError naming the first empty, misshapen or non-finite one."""
+    arrays = []
+    for i, L in enumerate(layers):
+        L = np.asarray(L, dtype=float)
+        if L.ndim != 2 or L.shape[1] != d:
+            raise InputError(f"layer {i} must be an (m, {d}) array of configurations, got shape {L.shape}")
+        if L.shape[0] == 0:
+            raise InputError(f"layer {i} is empty: it has no candidate configuration")
+        if not np.isfinite(L).all():
+            raise InputError(f"layer {i} contains NaN or infinite values")
+        arrays.append(L)
+    return arrays
+
+
 def shortest_layered_path(
     layers: Sequence[np.ndarray], start: np.ndarray, end: np.ndarray | None, cost: CostFn
 ) -> LayeredPath:
@@ -55,16 +70,7 @@ def shortest_layered_path(
     """
     start = _endpoint(start, "start", None)
     d = start.shape[1]
-    arrays = []
-    for i, L in enumerate(layers):
-        L = np.asarray(L, dtype=float)
-        if L.ndim != 2 or L.shape[1] != d:
-            raise InputError(f"layer {i} must be an (m, {d}) array of configurations, got shape {L.shape}")
-        if L.shape[0] == 0:
-            raise InputError(f"layer {i} is empty: it has no candidate configuration")
-        if not np.isfinite(L).all():
-            raise InputError(f"layer {i} contains NaN or infinite values")
-        arrays.append(L)
+    arrays = check_layers(layers, d)
     end = None if end is None else _endpoint(end, "end", d)
 
     n = len(arrays)
