@@ -110,6 +110,14 @@ def cmd_solve(args) -> int:
         print(f"{sol.method}: {len(sol.order)} targets, C-space cost {sol.cspace_cost:.4f}, "
               f"execution time {'n/a' if et is None else f'{et:.2f} s'}, CPU {sol.total_cpu_time:.2f} s -> {args.out}",
               file=sys.stderr)
+    if args.html or args.show:  # the motion: Step 3's trajectories, or the stand-in with --no-plan / a failed leg
+        from . import viz
+
+        if args.html:
+            page = viz.write_html(sol, robot, tasks, args.html)
+            print(f"animated solution -> {page} ({page.stat().st_size / 1e6:.1f} MB)", file=sys.stderr)
+        if args.show:
+            viz.serve(sol, robot, tasks, block=True)
     return 0
 
 
@@ -130,11 +138,15 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--tsp", default="two_opt", help=f"Step 1 solver: {', '.join(TSP_SOLVERS.names())}")
     s.add_argument("--metric", default="max_joint_diff", help=f"one of {', '.join(METRICS.names())}")
     s.add_argument("--skip-unreachable", action="store_true", help="drop targets with no valid configuration")
-    s.add_argument("--no-plan", action="store_true", help="skip Step 3 (trajectories)")
+    s.add_argument("--no-plan", action="store_true",
+                   help="skip Step 3 (trajectories); --show/--html then animate a stand-in motion")
     s.add_argument("--plan-time", type=float, default=2.0, metavar="S", help="planning budget per leg (s)")
     s.add_argument("--trajectory", metavar="CSV", help="write the sampled trajectory here")
     s.add_argument("--dt", type=float, default=0.005, help="trajectory sampling step (s)")
     s.add_argument("--out", metavar="FILE.json", help="write the JSON here instead of stdout")
+    s.add_argument("--show", action="store_true",
+                   help="serve the animated solution in a meshcat viewer on localhost (print its URL; Ctrl-C stops)")
+    s.add_argument("--html", metavar="FILE", help="write the animated solution as a self-contained HTML page")
     s.set_defaults(func=cmd_solve)
 
     t = sub.add_parser("tsp", help="solve the task-space TSP alone (Step 1)")

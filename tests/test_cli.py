@@ -92,3 +92,45 @@ def test_panel_offset_moves_targets(tmp_path):
     """--panel-offset moves the task set; a panel moved 3 m away is unreachable."""
     r = run_cli("solve", "--first", "3", "--panel-offset", "3", "0", "0", "--no-plan")
     assert r.returncode != 0 and "no valid configuration" in r.stderr
+
+
+def _animation_length(html: str) -> float:
+    """Length (s) of the animation a static page plays: the last key time over the frame rate."""
+    from robotsp.viz import page_commands
+
+    (anim,) = [c for c in page_commands(html) if c["type"] == "set_animation"]
+    return max(tr["keys"][-1]["time"] / a["clip"]["fps"] for a in anim["animations"] for tr in a["clip"]["tracks"])
+
+
+def test_solve_html_animates_the_planned_motion(tmp_path):
+    """solve --html plans (Step 3) and writes an offline page whose animation lasts the execution time;
+    with --no-plan the page animates the stand-in motion instead."""
+    from robotsp.viz import external_references
+
+    page, out = tmp_path / "tour.html", tmp_path / "s.json"
+    assert main(["solve", "--first", "3", "--html", str(page), "--out", str(out)]) == 0
+    d = json.loads(out.read_text())
+    assert d["complete"] is True and d["execution_time"] > 0
+    html = page.read_text()
+    assert external_references(html) == []
+    assert abs(_animation_length(html) - d["execution_time"]) < 1e-3
+
+    page2 = tmp_path / "stand_in.html"
+    assert main(["solve", "--first", "3", "--no-plan", "--html", str(page2), "--out", str(out)]) == 0
+    assert json.loads(out.read_text())["execution_time"] is None
+    assert _animation_length(page2.read_text()) > 0
+
+
+def test_solve_show_serves_the_planned_solution(monkeypatch, tmp_path):
+    """solve --show hands viz.serve the Step 3 solution and blocks (serves until Ctrl-C); with --no-plan it
+    hands over the unplanned solution (the stand-in motion)."""
+    import robotsp.viz
+
+    calls = []
+    monkeypatch.setattr(robotsp.viz, "serve", lambda sol, robot, tasks, **kw: calls.append((sol, tasks, kw)))
+    out = tmp_path / "s.json"
+    assert main(["solve", "--first", "3", "--show", "--out", str(out)]) == 0
+    assert main(["solve", "--first", "3", "--show", "--no-plan", "--out", str(out)]) == 0
+    (planned, tasks, kw), (unplanned, _, kw2) = calls
+    assert planned.complete and kw["block"] is True and len(tasks) == 3
+    assert not unplanned.planned and kw2["block"] is True
