@@ -7,20 +7,28 @@ import numpy as np
 
 from robotsp.errors import InputError
 from robotsp.execution import execute
+from robotsp.experiments import subset
 from robotsp.methods import make_problem, solve
+from robotsp.paper import COMPARISON
+from robotsp.paper import SIZES as PAPER_SIZES
 from robotsp.robot import load_robot
 from robotsp.scene import default_scene
 from robotsp.tasks import airbus_panel
 
-SIZES = (8, 25, 50, 100, 150, 200, 245)
-PAPER = {  # n: (RoboTSP CPU, cost, exec; best GLKH cost, exec; TSP C-space cost, exec)
-    25: "RoboTSP 5.35 s 13.7 19.7 s | GLKH 10.75 17.7 s | C-space 37.5 56.7 s",
-    50: "RoboTSP 15.1 s 18.9 36.1 s | GLKH 16.42 28.6 s | C-space 45.4 61.4 s",
-    100: "RoboTSP 10.8 s 25.4 43.3 s | GLKH 22.12 39.3 s | C-space 59.0 88.5 s",
-    150: "RoboTSP 17.6 s 30.2 54.9 s | GLKH 30.32 62.4 s | C-space 67.5 98.0 s",
-    200: "RoboTSP 20.2 s 34.2 66.7 s | GLKH failed | C-space 73.6 failed",
-    245: "RoboTSP 22.2 s 39.2 78.6 s | GLKH failed | C-space 78.3 135.1 s",
-}
+SIZES = (8,) + PAPER_SIZES
+
+
+def _paper_line(n: int) -> str:
+    """The paper's RoboTSP CPU, cost, exec; best GLKH cost, exec; TSP C-space cost, exec at n holes."""
+    k = PAPER_SIZES.index(n)
+    r, g, c = (COMPARISON[m] for m in ("robotsp", "gtsp_glkh", "tsp_cspace"))
+
+    def pair(m):
+        cost, et = m["cspace_cost"][k], m["execution_time"][k]
+        return "failed" if np.isnan(cost) else f"{cost:g} {'failed' if np.isnan(et) else f'{et:g} s'}"
+
+    return (f"RoboTSP {r['cpu_time'][k]:g} s {r['cspace_cost'][k]:g} {r['execution_time'][k]:g} s"
+            f" | GLKH {pair(g)} | C-space {pair(c)}")
 
 
 def _num(v) -> str:
@@ -37,7 +45,7 @@ def run() -> list[str]:
              "cost = C-space cost (max_joint_diff); exec = task execution time",
              f"{'n':>4} {'method':<11} {'CPU s':>8} {'cost':>8} {'exec s':>8} {'gap':>8}"]
     for n in SIZES:
-        tasks = panel if n == len(panel) else panel.sample(n, seed=0)
+        tasks = subset(panel, n, seed=0)
         problem = make_problem(tasks, robot)
         rows, exact_cost = [], None
         for name, opts in methods:
@@ -61,6 +69,6 @@ def run() -> list[str]:
                 continue
             gap = "" if exact_cost is None or cost is None else f"{100 * (cost / exact_cost - 1):7.2f}%"
             lines.append(f"{n:>4} {name:<11} {_num(cpu)} {_num(cost)} {_num(et)} {gap:>8} {note[:80]}")
-        if n in PAPER:
-            lines.append(f"     paper (Denso VS060): {PAPER[n]}")
+        if n in PAPER_SIZES:
+            lines.append(f"     paper (Denso VS060): {_paper_line(n)}")
     return lines

@@ -9,12 +9,13 @@ from functools import partial
 import numpy as np
 
 from ..metrics import METRICS, pairwise_cost
+from ..paper import METRIC_CPU
 from ..sequence import shortest_layered_path
 
 VELOCITY = np.array([1.0, 0.7, 0.7, 1.0, 0.7, 1.57])
 ACCELERATION = np.array([5.0, 4.25, 4.25, 5.25, 6.0, 8.0])
 #: Suárez-Ruiz et al. 2018, metric CPU time at 245 holes (s).
-PAPER_SECONDS = {"euclidean": 1.61, "max_joint_diff": 1.08, "linear": 177.0}
+PAPER_SECONDS = {name: seconds[-1] for name, seconds in METRIC_CPU.items()}
 
 
 def synthetic_layers(n_layers: int = 245, mean_size: int = 29, d: int = 6, seed: int = 0) -> list[np.ndarray]:

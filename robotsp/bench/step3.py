@@ -7,13 +7,14 @@ from collections import Counter
 import numpy as np
 
 from robotsp.execution import execute
+from robotsp.experiments import subset
 from robotsp.methods import make_problem, solve
 from robotsp.robot import load_robot
 from robotsp.scene import default_scene
+from robotsp.paper import COMPARISON, SIZES
 from robotsp.tasks import airbus_panel
 
-SIZES = (25, 50, 100, 150, 200, 245)
-PAPER_EXECUTION = (19.7, 36.1, 43.3, 54.9, 66.7, 78.6)  # s, Denso VS060
+PAPER_EXECUTION = COMPARISON["robotsp"]["execution_time"]  # s, Denso VS060
 
 
 def run() -> list[str]:
@@ -33,7 +34,7 @@ def run() -> list[str]:
         "execution time by number of holes (random subsets, seed 0; ours UR5 + drill vs paper Denso VS060):",
     ]
     for n, paper in zip(SIZES, PAPER_EXECUTION):
-        tasks = panel if n == len(panel) else panel.sample(n, seed=0)
+        tasks = subset(panel, n, seed=0)
         s = execute(solve(tasks, problem=make_problem(tasks, robot)), robot, seed=0)
         et = "inf (incomplete)" if s.execution_time is None else f"{s.execution_time:6.1f} s"
         lines.append(f"  n={n:3d}: {et}  (paper {paper} s)  CPU {s.total_cpu_time:.2f} s")

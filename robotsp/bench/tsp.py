@@ -3,32 +3,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..paper import SIZES, TSP_COST, TSP_CPU
+from ..tasks import airbus_panel
 from ..tsp import solve_tsp
 
-SIZES = (25, 50, 100, 150, 200, 245)
 SOLVERS = ("exact", "two_opt", "rnn", "lkh")
-#: Suárez-Ruiz et al. 2018: tour length (m) per n and exact's CPU time (s).
-PAPER_COST = {
-    "exact": (0.6354, 1.271, 2.5, 3.8, 5.16, 6.231),
-    "two_opt": (0.6561, 1.312, 2.604, 3.986, 5.336, 6.429),
-    "rnn": (0.7118, 1.393, 2.829, 4.457, 5.868, 7.183),
-}
-PAPER_EXACT_CPU = (0.0549, 0.611, 14.6, 45.8, 460.0, 1859.0)
+PAPER_COST = TSP_COST
+PAPER_EXACT_CPU = TSP_CPU["exact"]
 
 
 def panel_points() -> np.ndarray:
-    """The 245 hole positions in the paper's order (from robotsp.tasks when available)."""
-    try:
-        from ..tasks import airbus_panel
-    except ImportError:  # same grid, built here: middle, top and bottom bands of 7 rows, 25 mm pitch
-        rows = np.arange(7) * 0.025
-
-        def band(z0, ys, up):
-            return [(0.57, y, z) for y in ys for z in (z0 + (rows if up else rows[::-1]))]
-
-        return np.round(np.array(band(0.370, np.linspace(0.225, -0.225, 19), True)
-                                 + band(0.570, np.linspace(0.225, 0.050, 8), True)
-                                 + band(0.170, np.linspace(-0.050, -0.225, 8), False)), 6)
+    """The 245 hole positions in the paper's order (the TSP benchmark takes the first n)."""
     return airbus_panel().positions
 
 

@@ -1,0 +1,211 @@
+"""Experiment sweeps at small sizes: the contract's columns, shared subsets, gaps, parallel and dask runs giving
+the same rows as a serial run, CSV round trips, and bad arguments refused before any work."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from robotsp import experiments as ex
+from robotsp import paths
+from robotsp.errors import InputError
+
+SIZES = (5, 8)
+#: the contract's columns (shared/briefs/experiments_contract.md), plus the note every sweep adds
+CONTRACT = {
+    "tsp_solvers": ["n", "solver", "cost", "cpu_time", "optimal", "bound", "gap"],
+    "metrics": ["n", "metric", "cpu_time", "cspace_cost", "execution_time", "failures", "num_configurations"],
+    "discretization": ["n", "step_label", "step", "num_configurations", "cpu_time", "execution_time"],
+    "comparison": ["n", "method", "cpu_time", "cspace_cost", "execution_time", "failures", "solved",
+                   "stopped_by_limit", "gap"],
+}
+DETERMINISTIC = {"tsp_solvers": ["n", "solver", "cost", "optimal"],
+                 "discretization": ["n", "step_label", "step", "num_configurations"]}
+
+
+@pytest.fixture(scope="module")
+def tsp():
+    return ex.tsp_benchmark(SIZES, progress=False)
+
+
+@pytest.fixture(scope="module")
+def metrics():
+    return ex.metric_benchmark(SIZES, progress=False)
+
+
+@pytest.fixture(scope="module")
+def discretization():
+    return ex.discretization_benchmark(SIZES, (1, 4), progress=False)
+
+
+@pytest.fixture(scope="module")
+def comparison():
+    return ex.comparison_benchmark(SIZES, ("robotsp", "tsp_cspace", "gtsp_lkh", "exact"), gtsp_time_limit=5,
+                                   progress=False)
+
+
+def test_columns_follow_the_contract(tsp, metrics, discretization, comparison):
+    """Each sweep returns exactly the contract's columns (then note), one row per (size, variant)."""
+    frames = {"tsp_solvers": (tsp, 4), "metrics": (metrics, 3), "discretization": (discretization, 2),
+              "comparison": (comparison, 4)}
+    for name, (df, variants) in frames.items():
+        assert list(df.columns) == CONTRACT[name] + ["note"], name
+        assert len(df) == len(SIZES) * variants, name
+        assert list(df.n.unique()) == list(SIZES), name
+        assert (df.note == "").all(), (name, df.note.tolist())
+
+
+def test_dtypes(tsp, metrics, discretization, comparison):
+    """Sizes are integers, times and costs floats, counts integers, flags booleans, labels strings."""
+    for df in (tsp, metrics, discretization, comparison):
+        assert pd.api.types.is_integer_dtype(df.n)
+        assert pd.api.types.is_float_dtype(df.cpu_time) and (df.cpu_time >= 0).all()
+    assert pd.api.types.is_float_dtype(tsp.cost) and pd.api.types.is_bool_dtype(tsp.optimal)
+    for df in (metrics, discretization):
+        assert pd.api.types.is_integer_dtype(df.num_configurations)
+    for col in ("failures",):
+        assert pd.api.types.is_integer_dtype(metrics[col]) and pd.api.types.is_integer_dtype(comparison[col])
+    assert pd.api.types.is_bool_dtype(comparison.solved) and pd.api.types.is_bool_dtype(comparison.stopped_by_limit)
+    assert pd.api.types.is_string_dtype(discretization.step_label)
+    assert list(discretization.step_label.unique()) == ["π", "π/4"]
+    np.testing.assert_allclose(discretization.step, np.pi / np.tile([1, 4], len(SIZES)))
+
+
+def test_tsp_gap_is_zero_for_exact_and_never_negative(tsp):
+    """gap = cost / exact − 1: exactly 0 for exact (proved optimal), >= 0 for every heuristic."""
+    assert (tsp[tsp.solver == "exact"].gap == 0).all()
+    assert tsp[tsp.solver == "exact"].optimal.all()
+    assert (tsp.gap >= 0).all()
+    ref = tsp[tsp.solver == "exact"].set_index("n").cost
+    np.testing.assert_allclose(tsp.cost, tsp.n.map(ref) * (1 + tsp.gap))
+
+
+def test_tsp_uses_the_first_holes_of_the_panel(tsp):
+    """The n-hole instance is the panel's first n holes (not a random subset): its exact tour cost matches."""
+    from robotsp.tasks import airbus_panel
+    from robotsp.tsp import solve_tsp
+
+    cost = solve_tsp(airbus_panel().positions[:8], solver="exact").cost
+    assert tsp.set_index(["n", "solver"]).loc[(8, "exact"), "cost"] == pytest.approx(cost)
+
+
+def test_every_metric_and_method_sees_the_same_subsets(metrics, discretization, comparison):
+    """Same seeded subsets everywhere: equal configuration counts across metrics and with the π/4 study, and
+    RoboTSP's max_joint_diff cost is the same in the metric and the comparison sweeps."""
+    counts = metrics.groupby("n").num_configurations.agg(["min", "max"])
+    assert (counts["min"] == counts["max"]).all()
+    quarter = discretization[discretization.step_label == "π/4"].set_index("n").num_configurations
+    assert (counts["min"] == quarter).all()
+    mjd = metrics[metrics.metric == "max_joint_diff"].set_index("n").cspace_cost
+    robotsp = comparison[comparison.method == "robotsp"].set_index("n").cspace_cost
+    np.testing.assert_allclose(mjd, robotsp)
+
+
+def test_comparison_gap_against_exact(comparison):
+    """The exact RTSP is optimal: its gap is 0 and no other method beats it; all methods solved and ran."""
+    assert (comparison[comparison.method == "exact"].gap == 0).all()
+    assert (comparison.gap > -1e-9).all()
+    assert comparison.solved.all() and (comparison.failures == 0).all()
+    assert comparison.execution_time.notna().all()
+
+
+def test_exact_runs_only_up_to_its_size_limit():
+    """exact_max_targets leaves exact out above it, and then gap is NaN."""
+    df = ex.comparison_benchmark((4, 6), ("robotsp", "exact"), exact_max_targets=4, progress=False)
+    assert list(zip(df.n, df.method)) == [(4, "robotsp"), (4, "exact"), (6, "robotsp")]
+    assert df.gap.notna().tolist() == [True, True, False]
+
+
+def test_a_failing_case_becomes_a_row_with_a_note():
+    """exact refuses 13 targets: the sweep records NaN results and the reason instead of raising."""
+    df = ex.comparison_benchmark((13,), ("exact", "robotsp"), exact_max_targets=13, progress=False)
+    bad, good = df.iloc[0], df.iloc[1]
+    assert bad.method == "exact" and "InputError" in bad.note and "exact" in bad.note
+    assert np.isnan(bad.cspace_cost) and pd.isna(bad.solved) and pd.isna(bad.failures)
+    assert good.method == "robotsp" and good.note == "" and np.isfinite(good.cspace_cost)
+    assert np.isnan(good.gap)
+
+
+def _half(x):
+    if x == 3:
+        raise RuntimeError("three is bad")
+    return [{"x": x, "y": x / 2}, {"x": x, "y": -x / 2}]
+
+
+def test_run_cases_keeps_case_order_and_records_errors():
+    """Rows come back in case order (lists of rows flattened); a raising case is a row with its note."""
+    df = ex.run_cases(_half, [{"x": k} for k in range(5)], progress=False)
+    assert df.x.tolist() == [0, 0, 1, 1, 2, 2, 3, 4, 4]
+    row = df[df.x == 3].iloc[0]
+    assert np.isnan(row.y) and row.note == "RuntimeError: three is bad"
+
+
+def test_two_jobs_give_the_serial_results(tsp, discretization):
+    """Two joblib workers reproduce the serial sweep's deterministic columns, in the same row order."""
+    par = {"tsp_solvers": ex.tsp_benchmark(SIZES, n_jobs=2, progress=False),
+           "discretization": ex.discretization_benchmark(SIZES, (1, 4), n_jobs=2, progress=False)}
+    for name, ser in (("tsp_solvers", tsp), ("discretization", discretization)):
+        cols = DETERMINISTIC[name]
+        pd.testing.assert_frame_equal(par[name][cols], ser[cols])
+
+
+def test_dask_cluster_gives_the_serial_results(tsp, discretization):
+    """The same cases on a local dask cluster (by Client and by address) give the same rows."""
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        by_client = ex.discretization_benchmark(SIZES, (1, 4), scheduler=client, progress=False)
+        by_address = ex.tsp_benchmark(SIZES, scheduler=cluster.scheduler_address, progress=False)
+    cols = DETERMINISTIC["discretization"]
+    pd.testing.assert_frame_equal(by_client[cols], discretization[cols])
+    cols = DETERMINISTIC["tsp_solvers"]
+    pd.testing.assert_frame_equal(by_address[cols], tsp[cols])
+
+
+def test_save_load_round_trip(tmp_path, comparison):
+    """A saved result reads back equal, dtypes, NaNs and empty notes included."""
+    df = comparison.copy()
+    df.loc[0, ["cspace_cost", "solved", "failures"]] = [np.nan, pd.NA, pd.NA]
+    df.loc[0, "note"] = "something, with a comma"
+    path = ex.save_results(df, "comparison", tmp_path / "res")
+    assert path == tmp_path / "res" / "comparison.csv" and path.is_file()
+    pd.testing.assert_frame_equal(ex.load_results("comparison", tmp_path / "res"), df)
+
+
+def test_relative_results_dirs_are_under_the_repository(tmp_path, monkeypatch, tsp):
+    """resolve_dir: relative paths go under REPO_ROOT (created), None is RESULTS_DIR."""
+    monkeypatch.setattr(paths, "REPO_ROOT", tmp_path)
+    monkeypatch.setattr(paths, "RESULTS_DIR", tmp_path / "data" / "results")
+    assert ex.resolve_dir("out/x") == tmp_path / "out" / "x" and (tmp_path / "out" / "x").is_dir()
+    assert ex.save_results(tsp, "tsp_solvers") == tmp_path / "data" / "results" / "tsp_solvers.csv"
+    pd.testing.assert_frame_equal(ex.load_results("tsp_solvers"), tsp)
+    with pytest.raises(InputError, match="no results"):
+        ex.load_results("missing")
+
+
+@pytest.mark.parametrize("call, param", [
+    (lambda: ex.tsp_benchmark((5,), ("exact", "nope")), "solvers"),
+    (lambda: ex.tsp_benchmark((5, 246)), "sizes"),
+    (lambda: ex.tsp_benchmark((0,)), "sizes"),
+    (lambda: ex.tsp_benchmark((5,), time_limit=-1), "time_limit"),
+    (lambda: ex.metric_benchmark((5,), ("euclidean", "manhattan")), "metrics"),
+    (lambda: ex.metric_benchmark((5,), plan_time=0), "plan_time"),
+    (lambda: ex.discretization_benchmark((5,), (4, 0)), "divisors"),
+    (lambda: ex.discretization_benchmark((5.5,)), "sizes"),
+    (lambda: ex.comparison_benchmark((5,), ("robotsp", "glkh")), "methods"),
+    (lambda: ex.comparison_benchmark((5,), gtsp_time_limit=0), "gtsp_time_limit"),
+    (lambda: ex.comparison_benchmark((5,), exact_max_targets=-1), "exact_max_targets"),
+    (lambda: ex.tsp_benchmark((5,), n_jobs=0), "n_jobs"),
+    (lambda: ex.metric_benchmark((5,), n_jobs=1.5), "n_jobs"),
+    (lambda: ex.discretization_benchmark((5,), n_jobs=0), "n_jobs"),
+    (lambda: ex.comparison_benchmark((5,), n_jobs=0), "n_jobs"),
+    (lambda: ex.save_results(pd.DataFrame(), "../x"), "name"),
+])
+def test_bad_arguments_are_refused_before_any_work(monkeypatch, call, param):
+    """Unknown names, out-of-range sizes and bad limits raise InputError naming the parameter, without
+    running a single case."""
+    def no_work(*a, **k):
+        raise AssertionError("a case ran before the arguments were checked")
+
+    monkeypatch.setattr(ex, "run_cases", no_work)
+    monkeypatch.setattr(ex, "_guarded", no_work)
+    with pytest.raises(InputError, match=param):
+        call()
