@@ -24,7 +24,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(PY) -m robotsp.bench
 
--include notebooks/notebooks.mk
+include notebooks/notebooks.mk
 
 clean:
 	rm -rf build

@@ -20,6 +20,7 @@ from tqdm.auto import tqdm
 from . import paths
 from .errors import InputError
 from .execution import execute
+from .gtsp import LKH_EFFORT
 from .methods import METHODS, Problem, make_problem, solve
 from .metrics import METRICS
 from .paper import DIVISORS, SIZES, step_label
@@ -291,11 +292,11 @@ def discretization_benchmark(sizes: Sequence[int] = SIZES, divisors: Sequence[in
 
 # ---------------------------------------------------------------------------------------------- comparison
 
-def _comparison_case(n: int, method: str, seed: int, plan_time: float, options: dict) -> dict:
+def _comparison_case(n: int, method: str, seed: int, plan_time: float, options: dict, label: str | None = None) -> dict:
     problem, robot = _setup(n, seed, np.pi / 4)
     sol = solve(problem.tasks, problem=problem, method=method, seed=seed, **options)
     sol = execute(sol, robot, seed=seed, time_limit=plan_time)
-    return {"n": n, "method": method, "cpu_time": sol.total_cpu_time,
+    return {"n": n, "method": label or method, "cpu_time": sol.total_cpu_time,
             "cspace_cost": sol.cspace_cost if sol.solved else float("nan"),
             "execution_time": _time(sol.execution_time), "failures": len(sol.failures), "solved": sol.solved,
             "stopped_by_limit": bool(sol.info.get("stopped_by_limit", False)), "note": _failure_note(sol)}
@@ -303,23 +304,28 @@ def _comparison_case(n: int, method: str, seed: int, plan_time: float, options: 
 
 def comparison_benchmark(sizes: Sequence[int] = (10,) + SIZES,
                          methods: Sequence[str] = ("robotsp", "tsp_cspace", "gtsp_lkh", "gtsp_pyvrp", "exact"), *,
-                         gtsp_time_limit: float = 30.0, exact_max_targets: int = 10, seed: int = 0,
-                         plan_time: float = 2.0, n_jobs: int = 1, scheduler=None,
-                         progress: bool = True) -> pd.DataFrame:
+                         gtsp_time_limit: float = 30.0, lkh_efforts: Sequence[str] = ("medium",),
+                         exact_max_targets: int = 10, seed: int = 0, plan_time: float = 2.0, n_jobs: int = 1,
+                         scheduler=None, progress: bool = True) -> pd.DataFrame:
     """Every method at π/4 on the same seeded random subsets: n, method, cpu_time (total, s), cspace_cost
     (NaN when unsolved), execution_time (s), failures, solved, stopped_by_limit, gap = cspace_cost / exact's
     at that n − 1. ``exact`` runs only where n <= exact_max_targets; GTSP solvers stop after
-    ``gtsp_time_limit`` wall-clock seconds."""
+    ``gtsp_time_limit`` wall-clock seconds. ``gtsp_lkh`` runs once per LKH effort level of ``lkh_efforts``
+    (as the paper ran three GLKH settings); a level other than "medium" is labelled ``gtsp_lkh_<level>``."""
     sizes, methods = _check_sizes(sizes), _check_names(methods, METHODS, "methods")
     gtsp_time_limit = _check_positive(gtsp_time_limit, "gtsp_time_limit")
     plan_time, seed = _check_positive(plan_time, "plan_time"), _check_seed(seed)
     _check_n_jobs(n_jobs)
     if isinstance(exact_max_targets, bool) or not isinstance(exact_max_targets, Integral) or exact_max_targets < 0:
         raise InputError(f"exact_max_targets must be a non-negative integer, got {exact_max_targets!r}")
-    limited = {"gtsp_lkh", "gtsp_pyvrp"}
-    cases = [{"n": n, "method": m, "seed": seed, "plan_time": plan_time,
-              "options": {"time_limit": gtsp_time_limit} if m in limited else {}}
-             for n in sizes for m in methods if m != "exact" or n <= exact_max_targets]
+    if isinstance(lkh_efforts, str) or not lkh_efforts or any(e not in LKH_EFFORT for e in lkh_efforts):
+        raise InputError(f"lkh_efforts must be a non-empty list of {', '.join(LKH_EFFORT)}, got {lkh_efforts!r}")
+    variants = {"gtsp_lkh": [({"time_limit": gtsp_time_limit, "effort": e}, "gtsp_lkh" if e == "medium"
+                              else f"gtsp_lkh_{e}") for e in dict.fromkeys(lkh_efforts)],
+                "gtsp_pyvrp": [({"time_limit": gtsp_time_limit}, None)]}
+    cases = [{"n": n, "method": m, "seed": seed, "plan_time": plan_time, "options": opts, "label": label}
+             for n in sizes for m in methods if m != "exact" or n <= exact_max_targets
+             for opts, label in variants.get(m, [({}, None)])]
     df = _frame(run_cases(_comparison_case, cases, n_jobs=n_jobs, scheduler=scheduler, desc="comparison",
                           progress=progress), "comparison")
     df["gap"] = _gap(df, "method", "exact", "cspace_cost")

@@ -114,6 +114,15 @@ def test_exact_runs_only_up_to_its_size_limit():
     assert df.gap.notna().tolist() == [True, True, False]
 
 
+def test_each_lkh_effort_is_its_own_row():
+    """gtsp_lkh runs once per effort level; non-default levels get their own label, and each answers the
+    same instance no better than exact."""
+    df = ex.comparison_benchmark((5,), ("gtsp_lkh", "exact"), lkh_efforts=("low", "medium"), gtsp_time_limit=10,
+                                 progress=False)
+    assert df.method.tolist() == ["gtsp_lkh_low", "gtsp_lkh", "exact"]
+    assert df.solved.all() and (df.gap > -1e-9).all()
+
+
 def test_a_failing_case_becomes_a_row_with_a_note():
     """exact refuses 13 targets: the sweep records NaN results and the reason instead of raising."""
     df = ex.comparison_benchmark((13,), ("exact", "robotsp"), exact_max_targets=13, progress=False)
@@ -193,6 +202,7 @@ def test_relative_results_dirs_are_under_the_repository(tmp_path, monkeypatch, t
     (lambda: ex.comparison_benchmark((5,), ("robotsp", "glkh")), "methods"),
     (lambda: ex.comparison_benchmark((5,), gtsp_time_limit=0), "gtsp_time_limit"),
     (lambda: ex.comparison_benchmark((5,), exact_max_targets=-1), "exact_max_targets"),
+    (lambda: ex.comparison_benchmark((5,), lkh_efforts=("fast",)), "lkh_efforts"),
     (lambda: ex.tsp_benchmark((5,), n_jobs=0), "n_jobs"),
     (lambda: ex.metric_benchmark((5,), n_jobs=1.5), "n_jobs"),
     (lambda: ex.discretization_benchmark((5,), n_jobs=0), "n_jobs"),

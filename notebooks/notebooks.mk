@@ -1,0 +1,47 @@
+# `make figures`: run every notebook with papermill (executed copies in git-ignored build/), then the
+# static Meshcat page and its screenshot. `make figures QUICK=1`: small sizes (notebooks/params/quick/),
+# everything under build/quick/ so the committed full-size results and figures stay untouched.
+# One rule per notebook, so `make -j2 figures` runs independent notebooks side by side.
+# Included by the top-level Makefile, which defines PY, STAMP, QUICK and .DELETE_ON_ERROR.
+
+NB_DIR      := notebooks
+NB_NAMES    := 00_demo 01_tsp_solvers 02_metrics 03_discretization 04_comparison 05_illustrations
+NB_TIMEOUT  ?= 1200
+NB_DEPS     := $(wildcard robotsp/*.py robotsp/*/*.py) $(STAMP)
+
+ifeq ($(QUICK),)
+NB_BUILD    := build
+NB_RESULTS  := data/results
+NB_FIGURES  := figures
+NB_PARAMS    = $(NB_DIR)/params/full
+else
+NB_BUILD    := build/quick
+NB_RESULTS  := build/quick/results
+NB_FIGURES  := build/quick/figures
+NB_PARAMS    = $(NB_DIR)/params/quick
+endif
+
+NB_OUTPUTS  := $(NB_NAMES:%=$(NB_BUILD)/%.ipynb)
+# papermill -f <yaml> when this mode has a parameter file for the notebook
+nb_yaml      = $(if $(wildcard $(NB_PARAMS)/$(1).yaml),-f $(NB_PARAMS)/$(1).yaml)
+# run one notebook ($1: name, $2: extra papermill arguments) and say how long it took
+nb_run       = @mkdir -p $(NB_BUILD); start=$$(date +%s); \
+	$(PY) -m papermill $(NB_DIR)/$(1).ipynb $@ -k python3 --cwd $(CURDIR) --execution-timeout $(NB_TIMEOUT) \
+	  --no-progress-bar --log-level WARNING $(call nb_yaml,$(1)) $(2); rc=$$?; \
+	echo "$(1): $$(( $$(date +%s) - start )) s"; exit $$rc
+
+figures: $(NB_OUTPUTS) $(NB_FIGURES)/tour.png
+
+$(NB_BUILD)/00_demo.ipynb: $(NB_DIR)/00_demo.ipynb $(wildcard $(NB_PARAMS)/00_demo.yaml) $(NB_DEPS)
+	$(call nb_run,00_demo,-p viewer False -p html_path $(NB_BUILD)/demo.html)
+
+$(NB_BUILD)/0%.ipynb: $(NB_DIR)/0%.ipynb $(NB_DEPS)
+	$(call nb_run,0$*,-p results_dir $(NB_RESULTS) -p figures_dir $(NB_FIGURES))
+
+# a notebook's parameter file, when it has one, is a prerequisite too
+$(foreach n,$(NB_NAMES),$(eval $(NB_BUILD)/$(n).ipynb: $(wildcard $(NB_PARAMS)/$(n).yaml)))
+
+$(NB_FIGURES)/tour.png: $(NB_DEPS)
+	@mkdir -p $(NB_FIGURES); start=$$(date +%s); \
+	$(PY) -m robotsp.viz --html $(NB_FIGURES)/tour.html --png $@ $(if $(QUICK),--first 25); rc=$$?; \
+	echo "viz (tour.html, tour.png): $$(( $$(date +%s) - start )) s"; exit $$rc

@@ -1,0 +1,4 @@
+sizes: [8, 25, 50]
+gtsp_time_limit: 5.0
+exact_max_targets: 8
+lkh_efforts: [low, medium]

@@ -1,0 +1,2 @@
+viewer: false
+first: 5

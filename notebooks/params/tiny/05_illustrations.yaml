@@ -1,0 +1,2 @@
+tour_n: 8
+graph_targets: 3

@@ -1,0 +1,420 @@
+"""The paper's figures and Table I redrawn from our result tables (experiments.*), with the paper's
+published values (robotsp.paper) dashed beside ours; every plot reads a DataFrame so it can be redone
+from the saved CSV without re-solving."""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+from matplotlib.collections import LineCollection
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from .errors import InputError
+
+OURS_LABEL = "ours, UR5"
+STEP_LABELS = ("π", "π/2", "π/3", "π/4", "π/6", "π/12")
+# one colour per variant, shared by our line and the paper's (GLKH is the paper's GTSP solver)
+COLORS = {
+    "exact": "C5", "two_opt": "C1", "rnn": "C2", "lkh": "C3",
+    "euclidean": "C0", "max_joint_diff": "C1", "linear": "C2",
+    "robotsp": "C0", "tsp_cspace": "C1", "gtsp_lkh": "C2", "gtsp_glkh": "C2", "gtsp_pyvrp": "C4",
+    "gtsp_lkh_low": "C8", "gtsp_lkh_high": "C9",
+}
+NAMES = {
+    "exact": "exact", "two_opt": "2-opt", "rnn": "RNN", "lkh": "LKH",
+    "euclidean": "Euclidean", "max_joint_diff": "max joint diff.", "linear": "linear",
+    "robotsp": "RoboTSP", "tsp_cspace": "TSP in C-space", "gtsp_lkh": "GTSP (LKH)",
+    "gtsp_glkh": "GTSP (GLKH)", "gtsp_pyvrp": "GTSP (PyVRP)",
+    "gtsp_lkh_low": "GTSP (LKH, low effort)", "gtsp_lkh_high": "GTSP (LKH, high effort)",
+}
+MARKERS = "os^vDPX*"
+
+
+def _need(df: pd.DataFrame, columns: Sequence[str], what: str) -> None:
+    """InputError naming the first missing column of a results table."""
+    if not isinstance(df, pd.DataFrame):
+        raise InputError(f"{what}: expected a pandas DataFrame, got {type(df).__name__}")
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise InputError(f"{what}: results table lacks column(s) {missing}; has {list(df.columns)}")
+
+
+def _reference(reference, loader: str) -> pd.DataFrame:
+    """The paper's values: ``reference`` if given (an empty DataFrame draws none), else robotsp.paper.<loader>()."""
+    if reference is not None:
+        return reference
+    from . import paper
+    return getattr(paper, loader)()
+
+
+def _paper_label() -> str:
+    from .paper import LABEL
+    return LABEL
+
+
+def _color(key, i: int) -> str:
+    return COLORS.get(key, f"C{5 + i % 5}")
+
+
+def _series(ax, df, key_col, x, y, *, paper: bool, order: Sequence, scale: float = 1.0) -> None:
+    """One line per variant of ``order`` present in ``df``, sorted along x: ours solid with filled markers,
+    the paper's dashed with hollow ones (labelled with paper.LABEL)."""
+    label_paper = _paper_label()
+    for i, key in enumerate(order):  # the index into the full order keeps colour and marker per variant
+        d = df[df[key_col] == key].sort_values(x)
+        if d.empty:
+            continue
+        xs, ys = d[x].to_numpy(float), d[y].to_numpy(float) * scale
+        name, style = NAMES.get(key, str(key)), dict(color=_color(key, i), marker=MARKERS[i % len(MARKERS)], ms=5)
+        if paper:
+            ax.plot(xs, ys, ls="--", lw=1.3, mfc="none", alpha=0.8, label=f"{name} ({label_paper})", **style)
+        else:
+            ax.plot(xs, ys, ls="-", lw=1.8, label=name, **style)
+
+
+def _legend(fig: Figure, keys: Sequence, with_paper: bool, extra: Sequence = ()) -> None:
+    """One legend below the panels: a colour per variant, then line style = ours (solid) vs the paper's (dashed)."""
+    handles = [Line2D([], [], color=_color(k, i), lw=2, marker=MARKERS[i % len(MARKERS)], label=NAMES.get(k, str(k)))
+               for i, k in enumerate(keys)]
+    handles.append(Line2D([], [], color="k", ls="-", lw=1.8, label=OURS_LABEL))
+    if with_paper:
+        handles.append(Line2D([], [], color="k", ls="--", lw=1.3, label=_paper_label()))
+    handles.extend(extra)
+    fig.legend(handles=handles, fontsize=8, loc="outside lower center", ncol=min(len(handles), 6), frameon=False)
+
+
+def _keys(ours: pd.DataFrame, ref: pd.DataFrame, col: str, order: Sequence) -> list:
+    present = set(ours[col]) | (set(ref[col]) if col in ref else set())
+    return [k for k in order if k in present] + sorted(str(k) for k in present - set(order))
+
+
+def _panels(n: int, width: float = 4.2, height: float = 3.4) -> tuple[Figure, np.ndarray]:
+    fig, axes = plt.subplots(1, n, figsize=(width * n, height), layout="constrained")
+    return fig, np.atleast_1d(axes)
+
+
+def _size_axis(ax, sizes) -> None:
+    """x axis = number of holes, ticked at the sizes measured (dropping ticks that would overlap)."""
+    ax.set_xlabel("number of holes")
+    ticks = sorted(set(int(s) for s in sizes))
+    span = max(ticks[-1] - ticks[0], 1) if ticks else 1
+    kept = []
+    for t in ticks:
+        if not kept or t - kept[-1] >= 0.04 * span:
+            kept.append(t)
+    ax.set_xticks(kept)
+    ax.grid(True, alpha=0.3)
+
+
+# ----------------------------------------------------------------------------------------------- Fig. 3
+def tsp_solvers(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
+    """Fig. 3: CPU time (log) and tour cost of each TSP solver against the number of holes, plus the
+    optimality gap to the exact tour where it ran."""
+    _need(df, ("n", "solver", "cost", "cpu_time"), "tsp_solvers")
+    ref = _reference(reference, "tsp_solvers")
+    order = ("exact", "two_opt", "rnn", "lkh")
+    keys = _keys(df, ref, "solver", order)
+    fig, (a_t, a_c, a_g) = _panels(3)
+    for data, paper in ((df, False), (ref, True)):
+        if len(data):
+            _series(a_t, data, "solver", "n", "cpu_time", paper=paper, order=keys)
+            _series(a_c, data, "solver", "n", "cost", paper=paper, order=keys)
+    gaps = df if "gap" in df else df.assign(gap=np.nan)
+    ref_gap = _with_gap(ref, "solver", "cost") if len(ref) else ref
+    for data, paper in ((gaps, False), (ref_gap, True)):
+        if len(data) and "gap" in data:
+            _series(a_g, data[data["solver"] != "exact"], "solver", "n", "gap", paper=paper, order=keys, scale=100)
+    a_t.set_yscale("log")
+    a_t.set_ylabel("CPU time [s]")
+    a_t.set_title("TSP solver CPU time")
+    a_c.set_ylabel("tour cost [m]")
+    a_c.set_title("tour length (task space)")
+    a_g.set_ylabel("gap to exact [%]")
+    a_g.set_title("optimality gap")
+    for ax in (a_t, a_c, a_g):
+        _size_axis(ax, pd.concat([df["n"], ref["n"]]) if len(ref) else df["n"])
+    _legend(fig, keys, len(ref) > 0)
+    return fig
+
+
+def _with_gap(df: pd.DataFrame, key: str, cost: str) -> pd.DataFrame:
+    """``df`` with gap = cost / exact's cost at the same n − 1 (NaN where exact has no value)."""
+    exact = df[df[key] == "exact"].set_index("n")[cost]
+    return df.assign(gap=df[cost].to_numpy(float) / df["n"].map(exact).to_numpy(float) - 1.0)
+
+
+# ----------------------------------------------------------------------------------------------- Fig. 4
+def metrics(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
+    """Fig. 4: CPU time of Step 2 (log) under each C-space metric, and the resulting task execution time."""
+    _need(df, ("n", "metric", "cpu_time", "execution_time"), "metrics")
+    ref = _reference(reference, "metrics")
+    keys = _keys(df, ref, "metric", ("euclidean", "max_joint_diff", "linear"))
+    fig, (a_t, a_e) = _panels(2, width=4.8)
+    for data, paper in ((df, False), (ref, True)):
+        if len(data):
+            _series(a_t, data, "metric", "n", "cpu_time", paper=paper, order=keys)
+            _series(a_e, data, "metric", "n", "execution_time", paper=paper, order=keys)
+    a_t.set_yscale("log")
+    a_t.set_ylabel("CPU time [s]")
+    a_t.set_title("Step 2 CPU time per metric")
+    a_e.set_ylabel("task execution time [s]")
+    a_e.set_title("task execution time")
+    for ax in (a_t, a_e):
+        _size_axis(ax, pd.concat([df["n"], ref["n"]]) if len(ref) else df["n"])
+    _legend(fig, keys, len(ref) > 0)
+    return fig
+
+
+# ------------------------------------------------------------------------------------ Table I and Fig. 5
+def _step_order(labels) -> list[str]:
+    known = [s for s in STEP_LABELS if s in set(labels)]
+    return known + sorted(set(labels) - set(STEP_LABELS))
+
+
+def configuration_table(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> tuple[pd.DataFrame, str]:
+    """Table I: number of configurations, step size (rows, π … π/12) × number of holes (columns).
+
+    Returns the pivot of our counts (ints) and its LaTeX (booktabs) where each cell reads
+    ``ours (paper)`` when the paper gives that cell."""
+    _need(df, ("n", "step_label", "num_configurations"), "configuration_table")
+    ref = _reference(reference, "configurations")
+    rows = _step_order(df["step_label"])
+    pivot = (df.pivot_table(index="step_label", columns="n", values="num_configurations", aggfunc="first")
+             .reindex(rows).astype("Int64"))
+    pivot.index.name, pivot.columns.name = "step", "holes"
+    cells = pivot.astype(object).map(lambda v: "--" if pd.isna(v) else f"{int(v)}")
+    if len(ref):
+        rp = ref.pivot_table(index="step_label", columns="n", values="num_configurations", aggfunc="first")
+        for s in cells.index:
+            for n in cells.columns:
+                if s in rp.index and n in rp.columns and pd.notna(rp.at[s, n]):
+                    cells.at[s, n] = f"{cells.at[s, n]} ({int(rp.at[s, n])})"
+    cells.index = [f"${s.replace('π', chr(92) + 'pi')}$" for s in cells.index]
+    cells.columns = pd.Index([str(c) for c in cells.columns], name="step / holes")
+    caption = "Number of configurations by step size and number of holes"
+    if len(ref):
+        caption += f" (in parentheses: {_paper_label()})"
+    latex = cells.style.to_latex(hrules=True, column_format="l" + "r" * len(cells.columns),
+                                 caption=caption, label="tab:configurations", position_float="centering")
+    return pivot, latex
+
+
+def discretization(df: pd.DataFrame, reference: pd.DataFrame | None = None, *, n: int | None = None) -> Figure:
+    """Fig. 5: total CPU time (log) and task execution time against the step size, for ``n`` holes
+    (default 245 if present, else the largest n measured)."""
+    _need(df, ("n", "step_label", "cpu_time", "execution_time"), "discretization")
+    ref = _reference(reference, "discretization")
+    if n is None:
+        n = 245 if (df["n"] == 245).any() else int(df["n"].max())
+    ours = df[df["n"] == n]
+    if ours.empty:
+        raise InputError(f"discretization: no rows for n = {n}; have n in {sorted(df['n'].unique())}")
+    labels = _step_order(pd.concat([ours["step_label"], ref["step_label"]]) if len(ref) else ours["step_label"])
+    xpos = {s: i for i, s in enumerate(labels)}
+    fig, (a_t, a_e) = _panels(2, width=4.8)
+    paper_label = _paper_label()
+    for data, paper in ((ours, False), (ref, True)):
+        if not len(data):
+            continue
+        for ax, y in ((a_t, "cpu_time"), (a_e, "execution_time")):
+            d = data.assign(_x=data["step_label"].map(xpos)).sort_values("_x")
+            ns = sorted(d["n"].unique())
+            for m in ns:
+                dm = d[d["n"] == m]
+                if paper:
+                    ax.plot(dm["_x"], dm[y], "k--", marker="s", mfc="none", lw=1.3, label=f"{paper_label}, {m} holes")
+                else:
+                    ax.plot(dm["_x"], dm[y], "-", color="C0", marker="o", lw=1.8, label=f"{OURS_LABEL}, {m} holes")
+    a_t.set_yscale("log")
+    a_t.set_ylabel("CPU time [s]")
+    a_t.set_title("CPU time (Steps 1–3)")
+    a_e.set_ylabel("task execution time [s]")
+    a_e.set_title("task execution time")
+    for ax in (a_t, a_e):
+        ax.set_xticks(range(len(labels)), labels)
+        ax.set_xlabel("step size of the free DoF [rad]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    return fig
+
+
+# ----------------------------------------------------------------------------------------------- Fig. 6
+def comparison(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
+    """Fig. 6: RoboTSP vs TSP in C-space vs GTSP: CPU time (log), task execution time, C-space cost,
+    and the gap of the C-space cost to the exact optimum where it ran."""
+    _need(df, ("n", "method", "cpu_time", "cspace_cost", "execution_time"), "comparison")
+    ref = _reference(reference, "comparison")
+    order = ("robotsp", "tsp_cspace", "gtsp_lkh", "gtsp_lkh_low", "gtsp_lkh_high", "gtsp_pyvrp", "gtsp_glkh", "exact")
+    keys = _keys(df, ref, "method", order)
+    fig, axes = _panels(4, width=3.9)
+    a_t, a_e, a_c, a_g = axes
+    for data, paper in ((df, False), (ref, True)):
+        if len(data):
+            _series(a_t, data, "method", "n", "cpu_time", paper=paper, order=keys)
+            _series(a_e, data, "method", "n", "execution_time", paper=paper, order=keys)
+            _series(a_c, data, "method", "n", "cspace_cost", paper=paper, order=keys)
+    if "gap" in df and df["gap"].notna().any():
+        _series(a_g, df[df["method"] != "exact"], "method", "n", "gap", paper=False, order=keys, scale=100)
+    else:
+        a_g.text(0.5, 0.5, "exact did not run", transform=a_g.transAxes, ha="center", va="center", color="0.4")
+    a_t.set_yscale("log")
+    a_t.set_ylabel("CPU time [s]")
+    a_t.set_title("CPU time")
+    a_e.set_ylabel("task execution time [s]")
+    a_e.set_title("task execution time")
+    a_c.set_ylabel("C-space cost")
+    a_c.set_title("C-space tour cost")
+    a_g.set_ylabel("gap to exact [%]")
+    a_g.set_title("optimality gap (C-space cost)")
+    for ax in (a_t, a_e, a_c):
+        _size_axis(ax, pd.concat([df["n"], ref["n"]]) if len(ref) else df["n"])
+    gap_sizes = df.loc[df["gap"].notna(), "n"] if "gap" in df else df["n"]
+    _size_axis(a_g, gap_sizes if len(gap_sizes) else df["n"])  # the gap exists only where exact ran
+    extra = []
+    if reference is None and (ref["method"] == "gtsp_glkh").any() and ref.loc[ref["method"] == "gtsp_glkh", "cpu_time"].isna().all():
+        from .paper import GLKH_CPU_RANGE  # the paper gives GLKH's CPU time only as a range over all sizes
+        extra.append(a_t.axhspan(*GLKH_CPU_RANGE, color=_color("gtsp_glkh", 0), alpha=0.12, lw=0,
+                                   label=f"GTSP (GLKH) CPU range ({_paper_label()})"))
+    _legend(fig, keys, len(ref) > 0, extra)
+    return fig
+
+
+# ----------------------------------------------------------------------------------- Fig. 2 and Fig. 7
+def tour_table(problem, solution) -> pd.DataFrame:
+    """The task-space tour of a solution as a table: visit 0 and n+1 are home's tool position (target −1),
+    visits 1..n the targets' tool positions in visiting order."""
+    pos = {int(t): p for t, p in zip(problem.tasks.indices, problem.tasks.tool_positions)}
+    home = problem.home_tool_position
+    pts = [home] + [pos[int(t)] for t in solution.order] + [home]
+    targets = [-1] + [int(t) for t in solution.order] + [-1]
+    P = np.asarray(pts)
+    return pd.DataFrame({"visit": np.arange(len(P)), "target": targets, "x": P[:, 0], "y": P[:, 1], "z": P[:, 2]})
+
+
+def task_space_tour(tour: pd.DataFrame, holes: np.ndarray | None = None, *, cmap: str = "viridis") -> Figure:
+    """Fig. 2: the panel's holes in the y–z plane and the task-space tour from and back to home's tool
+    position, each leg coloured by visit order. ``holes`` (m×3) also draws holes not in the tour."""
+    _need(tour, ("visit", "target", "y", "z"), "task_space_tour")
+    t = tour.sort_values("visit")
+    yz = t[["y", "z"]].to_numpy(float)
+    if len(yz) < 2:
+        raise InputError("task_space_tour: the tour needs at least two points")
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
+    if holes is not None:
+        H = np.asarray(holes, float)
+        ax.scatter(H[:, 1], H[:, 2], s=14, facecolors="none", edgecolors="0.6", lw=0.7, label="holes")
+    segs = np.stack([yz[:-1], yz[1:]], axis=1)
+    lc = LineCollection(segs, cmap=cmap, lw=1.6, label="tour")
+    lc.set_array(np.arange(len(segs), dtype=float))
+    ax.add_collection(lc)
+    is_target = t["target"].to_numpy() >= 0
+    ax.scatter(yz[is_target, 0], yz[is_target, 1], c=np.flatnonzero(is_target), cmap=cmap, s=14, zorder=3,
+               vmin=0, vmax=len(segs))
+    home = yz[~is_target]
+    if len(home):
+        ax.scatter(home[:1, 0], home[:1, 1], marker="*", s=180, c="tab:red", edgecolors="k", zorder=4,
+                   label="home (tool position)")
+    cb = fig.colorbar(lc, ax=ax, pad=0.01)
+    cb.set_label("visit order")
+    ax.set_xlabel("y [m]")
+    ax.set_ylabel("z [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_title(f"RoboTSP task-space tour ({int(is_target.sum())} holes)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    return fig
+
+
+def graph_table(problem, solution, rows: Sequence[int] | None = None) -> pd.DataFrame:
+    """The layered configuration graph of the solution's targets in visiting order: one row per node
+    (layer, target, node, free-DoF angle, IK branch, joint values q1..), ``chosen`` marks Step 2's pick."""
+    L = problem.layers
+    pos = {int(t): r for r, t in enumerate(L.targets)}
+    order = [pos[int(t)] for t in solution.order] if rows is None else list(rows)
+    frames = []
+    for k, r in enumerate(order):
+        lo, hi = L.offsets[r], L.offsets[r + 1]
+        Q = L.configs[lo:hi]
+        chosen = np.all(np.isclose(Q, solution.configurations[k]), axis=1)
+        d = {"layer": k, "target": int(L.targets[r]), "node": np.arange(hi - lo), "angle": L.angle[lo:hi],
+             "branch": L.branch[lo:hi], "chosen": chosen}
+        d.update({f"q{j + 1}": Q[:, j] for j in range(Q.shape[1])})
+        frames.append(pd.DataFrame(d))
+    return pd.concat(frames, ignore_index=True)
+
+
+def configuration_graph(graph: pd.DataFrame) -> Figure:
+    """Fig. 7: the layered configuration graph home → layer of each target → home, every edge between
+    consecutive layers drawn faint and the Step 2 shortest path highlighted."""
+    _need(graph, ("layer", "node", "chosen"), "configuration_graph")
+    layers = sorted(graph["layer"].unique())
+    if not layers:
+        raise InputError("configuration_graph: the graph has no layer")
+    cols = [np.array([[0.0]])]  # home
+    chosen = [0]
+    for k in layers:
+        g = graph[graph["layer"] == k].sort_values("node")
+        m = len(g)
+        cols.append(np.arange(m, dtype=float)[:, None] - (m - 1) / 2)
+        c = np.flatnonzero(g["chosen"].to_numpy(bool))
+        if len(c) != 1:
+            raise InputError(f"configuration_graph: layer {k} must have exactly one chosen node, has {len(c)}")
+        chosen.append(int(c[0]))
+    cols.append(np.array([[0.0]]))
+    chosen.append(0)
+    fig, ax = plt.subplots(figsize=(1.6 * len(cols) + 1.5, 4.6), layout="constrained")
+    faint = []
+    for i in range(len(cols) - 1):
+        ya, yb = cols[i][:, 0], cols[i + 1][:, 0]
+        A = np.column_stack([np.full(len(ya), i), ya])
+        B = np.column_stack([np.full(len(yb), i + 1), yb])
+        faint.append(np.stack(np.broadcast_arrays(A[:, None], B[None, :]), axis=2).reshape(-1, 2, 2))
+    ax.add_collection(LineCollection(np.concatenate(faint), colors="0.55", lw=0.4, alpha=0.35, label="edges"))
+    path = np.array([[i, cols[i][chosen[i], 0]] for i in range(len(cols))])
+    ax.plot(path[:, 0], path[:, 1], "-", color="tab:red", lw=2.4, zorder=3, label="Step 2 shortest path")
+    for i, col in enumerate(cols):
+        ax.scatter(np.full(len(col), i), col[:, 0], s=22, c="0.25", zorder=4)
+    ax.scatter(path[:, 0], path[:, 1], s=60, c="tab:red", edgecolors="k", zorder=5)
+    targets = [graph.loc[graph["layer"] == k, "target"].iloc[0] if "target" in graph else k for k in layers]
+    ticks = ["home"] + [f"hole {int(t)}\n({len(cols[j + 1])} conf.)" for j, t in enumerate(targets)] + ["home"]
+    ax.set_xticks(range(len(cols)), ticks)
+    ax.set_xlim(-0.5, len(cols) - 0.5)
+    ax.set_yticks([])
+    ax.set_ylabel("configurations (free-DoF angle × IK branch)")
+    ax.set_title("layered configuration graph and the Step 2 path")
+    for s in ("top", "right", "left"):
+        ax.spines[s].set_visible(False)
+    ax.legend(fontsize=8, loc="upper right")
+    return fig
+
+
+# ------------------------------------------------------------------------------------------------ files
+def save_figure(fig: Figure, name: str, figures_dir=None, *, dpi: int = 150) -> list[Path]:
+    """Write ``fig`` as <figures_dir>/<name>.pdf and .png (figures_dir resolved like experiments.resolve_dir)."""
+    if not name or "/" in name:
+        raise InputError(f"figure name must be a plain file stem, got {name!r}")
+    from .experiments import resolve_dir
+    out = resolve_dir(figures_dir) if figures_dir is not None else _default_figures_dir()
+    paths = [out / f"{name}.pdf", out / f"{name}.png"]
+    for p in paths:
+        fig.savefig(p, dpi=dpi, bbox_inches="tight")
+    return paths
+
+
+def _default_figures_dir() -> Path:
+    from .paths import FIGURES_DIR
+    FIGURES_DIR.mkdir(parents=True, exist_ok=True)
+    return FIGURES_DIR
+
+
+def save_table(latex: str, name: str, figures_dir=None) -> Path:
+    """Write a LaTeX table as <figures_dir>/<name>.tex."""
+    from .experiments import resolve_dir
+    out = resolve_dir(figures_dir) if figures_dir is not None else _default_figures_dir()
+    path = out / f"{name}.tex"
+    path.write_text(latex)
+    return path

@@ -1,0 +1,225 @@
+"""Plots of the paper's figures from result tables shaped like experiments.* returns them."""
+import matplotlib
+import matplotlib.pyplot
+import numpy as np
+import pandas as pd
+import pytest
+
+matplotlib.use("Agg")
+
+from robotsp import paper, plots  # noqa: E402
+from robotsp.errors import InputError  # noqa: E402
+
+SIZES = (5, 8)
+STEPS = (("π", 1), ("π/2", 2), ("π/4", 4))
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    matplotlib.pyplot.close("all")
+
+
+def _rng():
+    return np.random.default_rng(0)
+
+
+@pytest.fixture
+def tsp_df():
+    rng = _rng()
+    rows = [{"n": n, "solver": s, "cost": n * (1 + 0.1 * k) + rng.random(), "cpu_time": 10.0 ** (k - 3) * n,
+             "optimal": s == "exact", "bound": np.nan} for n in SIZES for k, s in enumerate(("exact", "two_opt", "rnn", "lkh"))]
+    df = pd.DataFrame(rows)
+    exact = df[df.solver == "exact"].set_index("n")["cost"]
+    return df.assign(gap=df["cost"] / df["n"].map(exact) - 1)
+
+
+@pytest.fixture
+def metric_df():
+    rng = _rng()
+    return pd.DataFrame([{"n": n, "metric": m, "cpu_time": 0.01 * (k + 1) * n, "cspace_cost": rng.random() * n,
+                          "execution_time": 2.0 * n + k, "failures": 0, "num_configurations": 20 * n}
+                         for n in SIZES for k, m in enumerate(("euclidean", "max_joint_diff", "linear"))])
+
+
+@pytest.fixture
+def disc_df():
+    return pd.DataFrame([{"n": n, "step_label": lbl, "step": np.pi / d, "num_configurations": 9 * d * n + 1,
+                          "cpu_time": 0.1 * d * n, "execution_time": 30.0 / d + n}
+                         for n in SIZES for lbl, d in STEPS])
+
+
+@pytest.fixture
+def comp_df():
+    rows = []
+    for n in SIZES:
+        for k, m in enumerate(("robotsp", "tsp_cspace", "gtsp_lkh", "gtsp_pyvrp", "exact")):
+            rows.append({"n": n, "method": m, "cpu_time": 0.1 * (k + 1), "cspace_cost": 10.0 + k - (m == "exact") * 5,
+                         "execution_time": 20.0 + k, "failures": 0, "solved": True, "stopped_by_limit": False})
+    df = pd.DataFrame(rows)
+    exact = df[df.method == "exact"].set_index("n")["cspace_cost"]
+    return df.assign(gap=df["cspace_cost"] / df["n"].map(exact) - 1)
+
+
+def _labels(ax):
+    return [ln.get_label() for ln in ax.get_lines()]
+
+
+def _paper_lines(ax):
+    return [ln for ln in ax.get_lines() if paper.LABEL in ln.get_label()]
+
+
+def test_tsp_solvers_draws_ours_and_paper_dashed_on_log_time_axis(tsp_df):
+    """Fig. 3 has time (log), cost and gap panels; each solver has a solid line of ours and, where the paper
+    gives it, a dashed paper line whose points are the paper's values."""
+    fig = plots.tsp_solvers(tsp_df)
+    a_t, a_c, a_g = fig.axes[:3]
+    assert a_t.get_yscale() == "log"
+    for name in ("exact", "2-opt", "RNN", "LKH"):
+        assert name in _labels(a_t) and name in _labels(a_c)
+    dashed = _paper_lines(a_c)
+    assert len(dashed) == 3 and all(ln.get_linestyle() == "--" for ln in dashed)
+    ex = next(ln for ln in dashed if ln.get_label().startswith("exact"))
+    np.testing.assert_allclose(ex.get_ydata(), paper.tsp_solvers().query("solver == 'exact'")["cost"])
+    ours = next(ln for ln in a_c.get_lines() if ln.get_label() == "2-opt")
+    np.testing.assert_allclose(ours.get_ydata(), tsp_df.query("solver == 'two_opt'").sort_values("n")["cost"])
+    assert "exact" not in _labels(a_g) and "2-opt" in _labels(a_g)  # exact's gap is zero by definition
+    assert fig.legends and paper.LABEL in [t.get_text() for t in fig.legends[0].get_texts()]
+
+
+def test_plots_omit_paper_lines_for_an_empty_reference(tsp_df, metric_df, comp_df):
+    """An empty reference table draws only our lines (e.g. for a robot the paper did not use)."""
+    for fn, df in ((plots.tsp_solvers, tsp_df), (plots.metrics, metric_df), (plots.comparison, comp_df)):
+        fig = fn(df, reference=pd.DataFrame(columns=df.columns))
+        assert all(not _paper_lines(ax) for ax in fig.axes)
+        assert sum(len(ax.get_lines()) for ax in fig.axes) > 0
+
+
+def test_metrics_has_time_log_and_execution_panels(metric_df):
+    """Fig. 4: Step-2 CPU time on a log axis and execution time, three metrics each, ours and the paper's."""
+    fig = plots.metrics(metric_df)
+    a_t, a_e = fig.axes[:2]
+    assert a_t.get_yscale() == "log" and a_e.get_yscale() == "linear"
+    for ax in (a_t, a_e):
+        assert {"Euclidean", "max joint diff.", "linear"} <= set(_labels(ax))
+        assert len(_paper_lines(ax)) == 3
+    ours = next(ln for ln in a_e.get_lines() if ln.get_label() == "linear")
+    np.testing.assert_array_equal(ours.get_xdata(), SIZES)
+
+
+def test_discretization_orders_steps_from_coarse_to_fine(disc_df):
+    """Fig. 5 puts the step labels on the x axis from π to π/12 and draws ours at the largest n plus the paper's."""
+    fig = plots.discretization(disc_df)
+    a_t, a_e = fig.axes[:2]
+    assert a_t.get_yscale() == "log"
+    ticks = [t.get_text() for t in a_t.get_xticklabels()]
+    assert ticks == [s for s in plots.STEP_LABELS]  # ours (π, π/2, π/4) ∪ the paper's six
+    ours = [ln for ln in a_e.get_lines() if plots.OURS_LABEL in ln.get_label()]
+    assert len(ours) == 1 and "8 holes" in ours[0].get_label()
+    want = disc_df.query("n == 8").assign(x=lambda d: d.step_label.map({s: i for i, s in enumerate(plots.STEP_LABELS)}))
+    np.testing.assert_allclose(ours[0].get_xdata(), want.sort_values("x")["x"])
+    np.testing.assert_allclose(ours[0].get_ydata(), want.sort_values("x")["execution_time"])
+    assert len(_paper_lines(a_e)) == 1
+    with pytest.raises(InputError, match="n = 99"):
+        plots.discretization(disc_df, n=99)
+
+
+def test_comparison_has_four_panels_and_paper_glkh(comp_df):
+    """Fig. 6: CPU time (log), execution time, C-space cost and gap; our five methods; the paper's three
+    (GLKH's CPU time only as a shaded range); exact has no gap line."""
+    fig = plots.comparison(comp_df)
+    a_t, a_e, a_c, a_g = fig.axes[:4]
+    assert a_t.get_yscale() == "log"
+    assert {"RoboTSP", "TSP in C-space", "GTSP (LKH)", "GTSP (PyVRP)", "exact"} <= set(_labels(a_c))
+    assert len(_paper_lines(a_c)) == 3
+    assert "exact" not in _labels(a_g)
+    rob = next(ln for ln in a_g.get_lines() if ln.get_label() == "RoboTSP")
+    np.testing.assert_allclose(rob.get_ydata(), 100 * comp_df.query("method == 'robotsp'")["gap"])
+    assert a_t.patches  # GLKH's CPU range
+
+
+def test_configuration_table_latex_is_booktabs_with_ours_and_paper():
+    """Table I: rows are steps π…, columns sizes; LaTeX uses booktabs rules and shows ours with the paper's in
+    parentheses where the paper has that cell."""
+    df = pd.DataFrame([{"n": n, "step_label": lbl, "step": np.pi / d, "num_configurations": 100 * d + n}
+                       for n in (25, 7) for lbl, d in STEPS])
+    pivot, latex = plots.configuration_table(df)
+    assert list(pivot.index) == ["π", "π/2", "π/4"] and list(pivot.columns) == [7, 25]
+    assert pivot.loc["π/4", 25] == 425
+    for rule in (r"\toprule", r"\midrule", r"\bottomrule"):
+        assert rule in latex
+    # 7 holes: ours only (the paper has no such column); 25 holes: ours (paper)
+    assert r"$\pi$ & 107 & 125 (235) \\" in latex
+    assert r"$\pi/4$ & 407 & 425 (623) \\" in latex
+
+
+def test_configuration_table_rejects_missing_column():
+    """A table without num_configurations is an InputError naming the column."""
+    with pytest.raises(InputError, match="num_configurations"):
+        plots.configuration_table(pd.DataFrame({"n": [5], "step_label": ["π"]}))
+
+
+def test_task_space_tour_draws_every_leg_home_to_home():
+    """Fig. 2: one coloured segment per leg (n+1 for n holes), coloured by visit order, home starred."""
+    pts = np.array([[0, 0, 0], [0, 1, 1], [0, 2, 1], [0, 2, 2], [0, 0, 0]], float)
+    tour = pd.DataFrame({"visit": range(5), "target": [-1, 3, 1, 2, -1], "x": pts[:, 0], "y": pts[:, 1], "z": pts[:, 2]})
+    fig = plots.task_space_tour(tour.iloc[::-1], holes=np.vstack([pts[1:4], [[0, 3, 3]]]))
+    ax = fig.axes[0]
+    lc = [c for c in ax.collections if c.get_label() == "tour"][0]
+    segs = lc.get_segments()
+    assert len(segs) == 4
+    np.testing.assert_allclose(segs[0], [[0, 0], [1, 1]])  # sorted by visit, y–z plane
+    np.testing.assert_allclose(lc.get_array(), np.arange(4))
+    assert ax.get_xlabel().startswith("y") and ax.get_ylabel().startswith("z")
+
+
+def test_configuration_graph_draws_all_edges_and_the_chosen_path():
+    """Fig. 7: every edge between consecutive columns (home, layers, home) is drawn faint and the
+    highlighted path passes through the chosen node of each layer."""
+    sizes = (3, 2, 4)
+    graph = pd.concat([pd.DataFrame({"layer": k, "target": 10 + k, "node": range(m),
+                                     "chosen": np.arange(m) == (k % m)}) for k, m in enumerate(sizes)])
+    fig = plots.configuration_graph(graph)
+    ax = fig.axes[0]
+    faint = [c for c in ax.collections if c.get_label() == "edges"][0]
+    assert len(faint.get_segments()) == 3 + 3 * 2 + 2 * 4 + 4
+    path = [ln for ln in ax.get_lines() if "path" in ln.get_label()][0]
+    np.testing.assert_allclose(path.get_xdata(), range(5))
+    # node j of a layer of m nodes sits at j − (m − 1)/2
+    np.testing.assert_allclose(path.get_ydata(), [0, 0 - 1, 1 - 0.5, 2 - 1.5, 0])
+    bad = graph.assign(chosen=False)
+    with pytest.raises(InputError, match="exactly one chosen"):
+        plots.configuration_graph(bad)
+
+
+def test_tour_and_graph_tables_from_a_real_solution():
+    """The tables drawn in Fig. 2 and 7 come from a real solve: the tour starts and ends at home and visits
+    each target once; each layer has exactly one chosen node, equal to the solution's configuration."""
+    import robotsp
+    tasks = robotsp.airbus_panel().first(4)
+    problem = robotsp.make_problem(tasks, step_size=np.pi / 2)
+    sol = robotsp.solve(tasks, problem=problem)
+    tour = plots.tour_table(problem, sol)
+    assert tour["target"].tolist() == [-1, *sol.order.tolist(), -1]
+    np.testing.assert_allclose(tour.iloc[0][["x", "y", "z"]].to_numpy(float), problem.home_tool_position)
+    graph = plots.graph_table(problem, sol)
+    assert graph.groupby("layer")["chosen"].sum().tolist() == [1] * 4
+    assert graph.groupby("layer").size().tolist() == [len(problem.layers.layer(int(np.flatnonzero(problem.layers.targets == t)[0])))
+                                                       for t in sol.order]
+    q = graph[graph.chosen].sort_values("layer")[[f"q{j}" for j in range(1, 7)]].to_numpy()
+    np.testing.assert_allclose(q, sol.configurations)
+    assert len(plots.configuration_graph(graph).axes) == 1
+
+
+def test_save_figure_writes_pdf_and_png(tmp_path, tsp_df):
+    """save_figure writes name.pdf and name.png, both non-empty, into the given directory (created)."""
+    out = tmp_path / "figs"
+    paths = plots.save_figure(plots.tsp_solvers(tsp_df), "tsp_solvers", out)
+    assert sorted(p.name for p in paths) == ["tsp_solvers.pdf", "tsp_solvers.png"]
+    for p in paths:
+        assert p.parent == out and p.stat().st_size > 1000
+    assert paths[0].read_bytes()[:4] == b"%PDF" and paths[1].read_bytes()[:4] == b"\x89PNG"
+    tex = plots.save_table(r"\toprule x \bottomrule", "t", out)
+    assert tex.read_text().startswith(r"\toprule")
+    with pytest.raises(InputError):
+        plots.save_figure(plots.tsp_solvers(tsp_df), "a/b", out)
