@@ -258,7 +258,7 @@ def comparison(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figur
             _series(a_e, data, "method", "n", "execution_time", paper=paper, order=keys)
             _series(a_c, data, "method", "n", "cspace_cost", paper=paper, order=keys)
     if "gap" in df and df["gap"].notna().any():
-        _series(a_g, df[df["method"] != "exact"], "method", "n", "gap", paper=False, order=keys, scale=100)
+        _gap_bars(a_g, df[(df["method"] != "exact") & df["gap"].notna()], keys)
     else:
         a_g.text(0.5, 0.5, "exact did not run", transform=a_g.transAxes, ha="center", va="center", color="0.4")
     a_t.set_yscale("log")
@@ -272,8 +272,6 @@ def comparison(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figur
     a_g.set_title("optimality gap (C-space cost)")
     for ax in (a_t, a_e, a_c):
         _size_axis(ax, pd.concat([df["n"], ref["n"]]) if len(ref) else df["n"])
-    gap_sizes = df.loc[df["gap"].notna(), "n"] if "gap" in df else df["n"]
-    _size_axis(a_g, gap_sizes if len(gap_sizes) else df["n"])  # the gap exists only where exact ran
     extra = []
     if reference is None and (ref["method"] == "gtsp_glkh").any() and ref.loc[ref["method"] == "gtsp_glkh", "cpu_time"].isna().all():
         from .paper import GLKH_CPU_RANGE  # the paper gives GLKH's CPU time only as a range over all sizes
@@ -281,6 +279,23 @@ def comparison(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figur
                                    label=f"GTSP (GLKH) CPU range ({_paper_label()})"))
     _legend(fig, keys, len(ref) > 0, extra)
     return fig
+
+
+def _gap_bars(ax, gaps: pd.DataFrame, keys: Sequence) -> None:
+    """Grouped bars of the gap to exact (%) per method at each size where exact ran; symlog so a 15 % gap
+    stays visible beside a 400 % one."""
+    sizes = sorted(gaps["n"].unique())
+    present = [k for k in keys if (gaps["method"] == k).any()]
+    width = 0.8 / max(len(present), 1)
+    for j, key in enumerate(present):
+        d = gaps[gaps["method"] == key].set_index("n")["gap"].reindex(sizes)
+        bars = ax.bar(np.arange(len(sizes)) + (j - (len(present) - 1) / 2) * width, 100 * d.to_numpy(float),
+                      width, color=_color(key, keys.index(key)), label=NAMES.get(key, str(key)))
+        ax.bar_label(bars, fmt="%.0f%%", fontsize=7)  # a zero gap has no visible bar, only its label
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.set_xticks(range(len(sizes)), [str(int(n)) for n in sizes])
+    ax.set_xlabel("number of holes (where exact ran)")
+    ax.grid(True, axis="y", alpha=0.3)
 
 
 # ----------------------------------------------------------------------------------- Fig. 2 and Fig. 7

@@ -132,9 +132,10 @@ def test_comparison_has_four_panels_and_paper_glkh(comp_df):
     assert a_t.get_yscale() == "log"
     assert {"RoboTSP", "TSP in C-space", "GTSP (LKH)", "GTSP (PyVRP)", "exact"} <= set(_labels(a_c))
     assert len(_paper_lines(a_c)) == 3
-    assert "exact" not in _labels(a_g)
-    rob = next(ln for ln in a_g.get_lines() if ln.get_label() == "RoboTSP")
-    np.testing.assert_allclose(rob.get_ydata(), 100 * comp_df.query("method == 'robotsp'")["gap"])
+    bars = {c.get_label(): [b.get_height() for b in c] for c in a_g.containers}
+    assert "exact" not in bars and a_g.get_yscale() == "symlog"
+    ours = comp_df.query("method == 'robotsp' and gap == gap")["gap"]
+    np.testing.assert_allclose(bars["RoboTSP"], 100 * ours)
     assert a_t.patches  # GLKH's CPU range
 
 
