@@ -97,6 +97,14 @@ def _panels(n: int, width: float = 4.2, height: float = 3.4) -> tuple[Figure, np
     return fig, np.atleast_1d(axes)
 
 
+def _label_axes(axes, *labels: tuple[str, str]) -> None:
+    """(y label, title) per panel; the first panel is CPU time, on a log axis."""
+    axes[0].set_yscale("log")
+    for ax, (ylabel, title) in zip(axes, labels):
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+
+
 def _size_axis(ax, sizes) -> None:
     """x axis = number of holes, ticked at the sizes measured (dropping ticks that would overlap)."""
     ax.set_xlabel("number of holes")
@@ -128,13 +136,8 @@ def tsp_solvers(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figu
     for data, paper in ((gaps, False), (ref_gap, True)):
         if len(data) and "gap" in data:
             _series(a_g, data[data["solver"] != "exact"], "solver", "n", "gap", paper=paper, order=keys, scale=100)
-    a_t.set_yscale("log")
-    a_t.set_ylabel("CPU time [s]")
-    a_t.set_title("TSP solver CPU time")
-    a_c.set_ylabel("tour cost [m]")
-    a_c.set_title("tour length (task space)")
-    a_g.set_ylabel("gap to exact [%]")
-    a_g.set_title("optimality gap")
+    _label_axes((a_t, a_c, a_g), ("CPU time [s]", "TSP solver CPU time"), ("tour cost [m]", "tour length (task space)"),
+                ("gap to exact [%]", "optimality gap"))
     for ax in (a_t, a_c, a_g):
         _size_axis(ax, pd.concat([df["n"], ref["n"]]) if len(ref) else df["n"])
     _legend(fig, keys, len(ref) > 0)
@@ -158,11 +161,8 @@ def metrics(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
         if len(data):
             _series(a_t, data, "metric", "n", "cpu_time", paper=paper, order=keys)
             _series(a_e, data, "metric", "n", "execution_time", paper=paper, order=keys)
-    a_t.set_yscale("log")
-    a_t.set_ylabel("CPU time [s]")
-    a_t.set_title("Step 2 CPU time per metric")
-    a_e.set_ylabel("task execution time [s]")
-    a_e.set_title("task execution time")
+    _label_axes((a_t, a_e), ("CPU time [s]", "Step 2 CPU time per metric"),
+                ("task execution time [s]", "task execution time"))
     for ax in (a_t, a_e):
         _size_axis(ax, pd.concat([df["n"], ref["n"]]) if len(ref) else df["n"])
     _legend(fig, keys, len(ref) > 0)
@@ -261,15 +261,8 @@ def comparison(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figur
         _gap_bars(a_g, df[(df["method"] != "exact") & df["gap"].notna()], keys)
     else:
         a_g.text(0.5, 0.5, "exact did not run", transform=a_g.transAxes, ha="center", va="center", color="0.4")
-    a_t.set_yscale("log")
-    a_t.set_ylabel("CPU time [s]")
-    a_t.set_title("CPU time")
-    a_e.set_ylabel("task execution time [s]")
-    a_e.set_title("task execution time")
-    a_c.set_ylabel("C-space cost")
-    a_c.set_title("C-space tour cost")
-    a_g.set_ylabel("gap to exact [%]")
-    a_g.set_title("optimality gap (C-space cost)")
+    _label_axes(axes, ("CPU time [s]", "CPU time"), ("task execution time [s]", "task execution time"),
+                ("C-space cost", "C-space tour cost"), ("gap to exact [%]", "optimality gap (C-space cost)"))
     for ax in (a_t, a_e, a_c):
         _size_axis(ax, pd.concat([df["n"], ref["n"]]) if len(ref) else df["n"])
     extra = []
