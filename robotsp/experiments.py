@@ -292,11 +292,12 @@ def discretization_benchmark(sizes: Sequence[int] = SIZES, divisors: Sequence[in
 
 # ---------------------------------------------------------------------------------------------- comparison
 
-def _comparison_case(n: int, method: str, seed: int, plan_time: float, options: dict, label: str | None = None) -> dict:
+def _comparison_case(n: int, method: str, seed: int, plan_time: float, options: dict, solver: str) -> dict:
+    """One row of the comparison: ``solver`` (a METHODS name) with ``options``, reported as ``method``."""
     problem, robot = _setup(n, seed, np.pi / 4)
-    sol = solve(problem.tasks, problem=problem, method=method, seed=seed, **options)
+    sol = solve(problem.tasks, problem=problem, method=solver, seed=seed, **options)
     sol = execute(sol, robot, seed=seed, time_limit=plan_time)
-    return {"n": n, "method": label or method, "cpu_time": sol.total_cpu_time,
+    return {"n": n, "method": method, "cpu_time": sol.total_cpu_time,
             "cspace_cost": sol.cspace_cost if sol.solved else float("nan"),
             "execution_time": _time(sol.execution_time), "failures": len(sol.failures), "solved": sol.solved,
             "stopped_by_limit": bool(sol.info.get("stopped_by_limit", False)), "note": _failure_note(sol)}
@@ -323,7 +324,7 @@ def comparison_benchmark(sizes: Sequence[int] = (10,) + SIZES,
     variants = {"gtsp_lkh": [({"time_limit": gtsp_time_limit, "effort": e}, "gtsp_lkh" if e == "medium"
                               else f"gtsp_lkh_{e}") for e in dict.fromkeys(lkh_efforts)],
                 "gtsp_pyvrp": [({"time_limit": gtsp_time_limit}, None)]}
-    cases = [{"n": n, "method": m, "seed": seed, "plan_time": plan_time, "options": opts, "label": label}
+    cases = [{"n": n, "method": label or m, "seed": seed, "plan_time": plan_time, "options": opts, "solver": m}
              for n in sizes for m in methods if m != "exact" or n <= exact_max_targets
              for opts, label in variants.get(m, [({}, None)])]
     df = _frame(run_cases(_comparison_case, cases, n_jobs=n_jobs, scheduler=scheduler, desc="comparison",
