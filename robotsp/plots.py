@@ -111,10 +111,10 @@ def _size_axis(ax, sizes) -> None:
     ticks = sorted(set(int(s) for s in sizes))
     span = max(ticks[-1] - ticks[0], 1) if ticks else 1
     kept = []
-    for t in ticks:
-        if not kept or t - kept[-1] >= 0.04 * span:
+    for t in reversed(ticks):  # from the largest down, so the paper's sizes win over an extra small one
+        if not kept or kept[-1] - t >= 0.07 * span:
             kept.append(t)
-    ax.set_xticks(kept)
+    ax.set_xticks(kept[::-1])
     ax.grid(True, alpha=0.3)
 
 
@@ -286,6 +286,7 @@ def _gap_bars(ax, gaps: pd.DataFrame, keys: Sequence) -> None:
                       width, color=_color(key, keys.index(key)), label=NAMES.get(key, str(key)))
         ax.bar_label(bars, fmt="%.0f%%", fontsize=7)  # a zero gap has no visible bar, only its label
     ax.set_yscale("symlog", linthresh=1.0)
+    ax.set_ylim(0, 4 * max(100 * float(gaps["gap"].max()), 1.0))  # headroom for the largest bar's label
     ax.set_xticks(range(len(sizes)), [str(int(n)) for n in sizes])
     ax.set_xlabel("number of holes (where exact ran)")
     ax.grid(True, axis="y", alpha=0.3)
