@@ -1,25 +1,17 @@
 """Benchmark: Step 1 TSP solvers on the first n Airbus-panel holes (no home node), beside the paper's figures."""
 from __future__ import annotations
 
-import numpy as np
-
 from ..paper import SIZES, TSP_COST, TSP_CPU
 from ..tasks import airbus_panel
 from ..tsp import solve_tsp
 
 SOLVERS = ("exact", "two_opt", "rnn", "lkh")
-PAPER_COST = TSP_COST
 PAPER_EXACT_CPU = TSP_CPU["exact"]
-
-
-def panel_points() -> np.ndarray:
-    """The 245 hole positions in the paper's order (the TSP benchmark takes the first n)."""
-    return airbus_panel().positions
 
 
 def run() -> list[str]:
     """Solve every prefix with every solver; return a cost/gap table and a CPU-time table."""
-    pts = panel_points()
+    pts = airbus_panel().positions  # the paper's order: the benchmark takes the first n
     res = {(n, s): solve_tsp(pts[:n], solver=s) for n in SIZES for s in SOLVERS}
     cost = ["tour length (m), ours [paper]; gap = cost / exact - 1",
             f"{'n':>4} {'exact':>16} {'proven':>6} {'two_opt':>16} {'gap':>6} {'rnn':>16} {'gap':>6}"
@@ -30,7 +22,7 @@ def run() -> list[str]:
 
         def col(s):
             r = res[n, s]
-            paper = f" [{PAPER_COST[s][k]:.4g}]" if s in PAPER_COST else ""
+            paper = f" [{TSP_COST[s][k]:.4g}]" if s in TSP_COST else ""
             return f"{r.cost:.4f}{paper}".rjust(16 if paper else 7)
 
         def gap(s):
