@@ -110,6 +110,15 @@ def _check_n_jobs(n_jobs) -> None:
         raise InputError(f"n_jobs must be a non-zero integer (-1 = all cores), got {n_jobs!r}")
 
 
+def _sweep(fn, cases: list[dict], name: str, *, n_jobs: int, scheduler, progress: bool) -> pd.DataFrame:
+    """The cases run, as result ``name``'s frame; a ``divisor`` column becomes ``step`` and ``step_label``."""
+    df = run_cases(fn, cases, n_jobs=n_jobs, scheduler=scheduler, desc=name, progress=progress)
+    if "divisor" in df:
+        df["step"] = np.pi / df["divisor"]
+        df["step_label"] = df["divisor"].map(step_label)
+    return frame(df, name)
+
+
 # -------------------- worker caches
 
 
@@ -177,6 +186,15 @@ def _check_names(names, registry, param: str) -> tuple[str, ...]:
     return names
 
 
+def _check_options(seed, n_jobs, robot: str | None = None, **positives) -> tuple:
+    """The options every sweep takes, checked: the seed and each of ``positives`` (returned in that order),
+    n_jobs and the robot's name."""
+    _check_n_jobs(n_jobs)
+    if robot is not None:
+        ROBOTS.get(robot)
+    return validate_seed(seed), *(positive(v, k) for k, v in positives.items())
+
+
 def _check_divisors(divisors) -> tuple[int, ...]:
     divisors = tuple(divisors)
     if not divisors:
@@ -218,10 +236,7 @@ def tsp_benchmark(
     time_limit = optional_positive(time_limit, "time_limit")
     _check_n_jobs(n_jobs)
     cases = [{"n": n, "solver": s, "time_limit": time_limit} for n in sizes for s in solvers]
-    df = frame(
-        run_cases(_tsp_case, cases, n_jobs=n_jobs, scheduler=scheduler, desc="tsp", progress=progress),
-        "tsp_solvers",
-    )
+    df = _sweep(_tsp_case, cases, "tsp_solvers", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
     df["gap"] = gap(df, "solver", "exact", "cost")
     return df
 
@@ -232,15 +247,21 @@ def tsp_benchmark(
 def _metric_case(n: int, metric: str, step_size: float, seed: int, plan_time: float, robot: str) -> dict:
     problem, arm = _setup(n, seed, step_size, robot, metric)
     sol = execute(solve(problem.tasks, problem=problem), arm, seed=seed, time_limit=plan_time)
+    return {**_row(sol, n=n, robot=robot, metric=metric), "cpu_time": sol.stage_cpu["sequence"]}
+
+
+def _row(sol: Solution, **fields) -> dict:
+    """A case's row: its ``fields``, then what the sweeps report of its Solution (each keeps its columns)."""
     return {
-        "n": n,
-        "robot": robot,
-        "metric": metric,
-        "cpu_time": sol.stage_cpu["sequence"],
-        "cspace_cost": sol.cspace_cost,
-        "execution_time": _time(sol.execution_time),
-        "failures": len(sol.failures),
+        **fields,
         "num_configurations": sol.num_configurations,
+        "reachable": 0 if sol.order is None else len(sol.order),
+        "cspace_cost": sol.cspace_cost if sol.solved else float("nan"),
+        "execution_time": _time(sol.execution_time),
+        "cpu_time": sol.cpu_time,
+        "failures": len(sol.failures),
+        "solved": sol.solved,
+        "stopped_by_limit": bool(sol.info.get("stopped_by_limit", False)),
         "note": _failure_note(sol),
     }
 
@@ -272,41 +293,23 @@ def metric_benchmark(
     cpu_time (Step 2: edge costs + DP, s), cspace_cost (in that metric), execution_time (Step 3, s; NaN if a
     leg failed), failures, num_configurations."""
     sizes, metrics = _check_sizes(sizes), _check_names(metrics, METRICS, "metrics")
-    step_size, plan_time = positive(step_size, "step_size"), positive(plan_time, "plan_time")
-    seed = validate_seed(seed)
-    _check_n_jobs(n_jobs)
-    ROBOTS.get(robot)
+    seed, step_size, plan_time = _check_options(seed, n_jobs, robot, step_size=step_size, plan_time=plan_time)
     cases = [
         {"n": n, "metric": m, "step_size": step_size, "seed": seed, "plan_time": plan_time, "robot": robot}
         for n in sizes
         for m in metrics
     ]
-    return frame(
-        run_cases(_metric_case, cases, n_jobs=n_jobs, scheduler=scheduler, desc="metrics", progress=progress),
-        "metrics",
-    )
+    return _sweep(_metric_case, cases, "metrics", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
 
 
 # -------------------- discretisation
 
 
-def _robotsp_at(n: int, seed: int, divisor: int, robot: str, plan_time: float) -> Solution:
+def _step_case(n: int, divisor: int, seed: int, plan_time: float, robot: str) -> dict:
     """RoboTSP's Steps 1–3 on the seeded n-hole subset at the free-DoF step π / divisor."""
     problem, arm = _setup(n, seed, np.pi / divisor, robot)
-    return execute(solve(problem.tasks, problem=problem), arm, seed=seed, time_limit=plan_time)
-
-
-def _discretization_case(n: int, divisor: int, seed: int, plan_time: float, robot: str) -> dict:
-    sol = _robotsp_at(n, seed, divisor, robot, plan_time)
-    return {
-        "n": n,
-        "robot": robot,
-        "divisor": divisor,
-        "num_configurations": sol.num_configurations,
-        "cpu_time": sol.cpu_time,
-        "execution_time": _time(sol.execution_time),
-        "note": _failure_note(sol),
-    }
+    sol = execute(solve(problem.tasks, problem=problem), arm, seed=seed, time_limit=plan_time)
+    return _row(sol, n=n, robot=robot, divisor=divisor)
 
 
 def discretization_benchmark(
@@ -324,25 +327,13 @@ def discretization_benchmark(
     num_configurations (Table I), cpu_time (Steps 1–3 incl. IK, s), execution_time (s; NaN if a leg
     failed)."""
     sizes, divisors = _check_sizes(sizes), _check_divisors(divisors)
-    plan_time, seed = positive(plan_time, "plan_time"), validate_seed(seed)
-    _check_n_jobs(n_jobs)
-    ROBOTS.get(robot)
+    seed, plan_time = _check_options(seed, n_jobs, robot, plan_time=plan_time)
     cases = [
         {"n": n, "divisor": d, "seed": seed, "plan_time": plan_time, "robot": robot}
         for n in sizes
         for d in divisors
     ]
-    df = run_cases(
-        _discretization_case,
-        cases,
-        n_jobs=n_jobs,
-        scheduler=scheduler,
-        desc="discretization",
-        progress=progress,
-    )
-    df["step"] = np.pi / df["divisor"]
-    df["step_label"] = df["divisor"].map(step_label)
-    return frame(df, "discretization")
+    return _sweep(_step_case, cases, "discretization", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
 
 
 # -------------------- comparison
@@ -354,19 +345,7 @@ def _comparison_case(
     """One row of the comparison: ``solver`` (a METHODS name) with ``options``, reported as ``method``."""
     problem, arm = _setup(n, seed, np.pi / 4, robot)
     sol = solve(problem.tasks, problem=problem, method=solver, seed=seed, **options)
-    sol = execute(sol, arm, seed=seed, time_limit=plan_time)
-    return {
-        "n": n,
-        "robot": robot,
-        "method": method,
-        "cpu_time": sol.cpu_time,
-        "cspace_cost": sol.cspace_cost if sol.solved else float("nan"),
-        "execution_time": _time(sol.execution_time),
-        "failures": len(sol.failures),
-        "solved": sol.solved,
-        "stopped_by_limit": bool(sol.info.get("stopped_by_limit", False)),
-        "note": _failure_note(sol),
-    }
+    return _row(execute(sol, arm, seed=seed, time_limit=plan_time), n=n, robot=robot, method=method)
 
 
 def comparison_benchmark(
@@ -389,9 +368,9 @@ def comparison_benchmark(
     ``gtsp_time_limit`` wall-clock seconds. ``gtsp_lkh`` runs once per LKH effort level of ``lkh_efforts``
     (as the paper ran three GLKH settings); a level other than "medium" is labelled ``gtsp_lkh_<level>``."""
     sizes, methods = _check_sizes(sizes), _check_names(methods, METHODS, "methods")
-    gtsp_time_limit = positive(gtsp_time_limit, "gtsp_time_limit")
-    plan_time, seed = positive(plan_time, "plan_time"), validate_seed(seed)
-    _check_n_jobs(n_jobs)
+    seed, gtsp_time_limit, plan_time = _check_options(
+        seed, n_jobs, robot, gtsp_time_limit=gtsp_time_limit, plan_time=plan_time
+    )
     if (
         isinstance(exact_max_targets, bool)
         or not isinstance(exact_max_targets, Integral)
@@ -409,7 +388,6 @@ def comparison_benchmark(
         ],
         "gtsp_pyvrp": [({"time_limit": gtsp_time_limit}, None)],
     }
-    ROBOTS.get(robot)
     cases = [
         {
             "n": n,
@@ -425,33 +403,12 @@ def comparison_benchmark(
         if m != "exact" or n <= exact_max_targets
         for opts, label in variants.get(m, [({}, None)])
     ]
-    df = frame(
-        run_cases(
-            _comparison_case, cases, n_jobs=n_jobs, scheduler=scheduler, desc="comparison", progress=progress
-        ),
-        "comparison",
-    )
+    df = _sweep(_comparison_case, cases, "comparison", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
     df["gap"] = gap(df, "method", "exact", "cspace_cost")
     return df
 
 
 # -------------------- robots side by side
-
-
-def _robot_case(robot: str, divisor: int, n: int, seed: int, plan_time: float) -> dict:
-    sol = _robotsp_at(n, seed, divisor, robot, plan_time)
-    return {
-        "n": n,
-        "robot": robot,
-        "divisor": divisor,
-        "num_configurations": sol.num_configurations,
-        "reachable": len(sol.order),
-        "cspace_cost": sol.cspace_cost,
-        "execution_time": _time(sol.execution_time),
-        "cpu_time": sol.cpu_time,
-        "failures": len(sol.failures),
-        "note": _failure_note(sol),
-    }
 
 
 def robots_benchmark(
@@ -471,18 +428,14 @@ def robots_benchmark(
     NaN if a leg failed), cpu_time (Steps 1–3 incl. IK, s), failures."""
     robots = _check_names(robots, ROBOTS, "robots")
     divisors = _check_divisors(divisors)
-    plan_time, seed = positive(plan_time, "plan_time"), validate_seed(seed)
-    _check_n_jobs(n_jobs)
+    seed, plan_time = _check_options(seed, n_jobs, plan_time=plan_time)
     (n,) = _check_sizes((n,))
     cases = [
         {"robot": r, "divisor": d, "n": n, "seed": seed, "plan_time": plan_time}
         for r in robots
         for d in divisors
     ]
-    df = run_cases(_robot_case, cases, n_jobs=n_jobs, scheduler=scheduler, desc="robots", progress=progress)
-    df["step"] = np.pi / df["divisor"]
-    df["step_label"] = df["divisor"].map(step_label)
-    return frame(df, "robots")
+    return _sweep(_step_case, cases, "robots", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
 
 
 # -------------------- anytime curves
@@ -518,12 +471,7 @@ def anytime_benchmark(
     at π/4 on the seeded random subsets: n, robot, method, time (s), cost — one row per improvement."""
     sizes = _check_sizes(sizes)
     methods = _check_names(methods, METHODS, "methods")
-    time_limit, seed = positive(time_limit, "time_limit"), validate_seed(seed)
-    _check_n_jobs(n_jobs)
-    ROBOTS.get(robot)
+    seed, time_limit = _check_options(seed, n_jobs, robot, time_limit=time_limit)
     cases = [{"n": n, "method": m, "seed": seed, "time_limit": time_limit, "robot": robot}
              for n in sizes for m in methods]  # fmt: skip
-    df = run_cases(
-        _anytime_case, cases, n_jobs=n_jobs, scheduler=scheduler, desc="anytime", progress=progress
-    )
-    return frame(df, "anytime")
+    return _sweep(_anytime_case, cases, "anytime", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
