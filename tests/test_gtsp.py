@@ -257,3 +257,22 @@ def test_lkh_trace_to_anytime():
     )
     pts = _anytime(trace, {"write_time": 0.5}, 1.0, K=3, big_M=10, scale=2.0)
     assert pts == [(1.7, 1.0), (2.0, 0.5)]
+
+
+def test_lkh_time_limit_before_a_first_tour_is_no_answer(monkeypatch):
+    """LKH's own time limit striking after its preprocessing leaves no tour: stopped by limit, no answer;
+    an empty tour without that message is an error."""
+    import robotsp.gtsp.lkh as lkh
+    from robotsp.errors import SolverError
+    from robotsp.isolated import ChildOutcome, ChildStatus
+
+    layers, home = instance(0, 4)
+    trace = "Preprocessing time = 27.37 sec.\n*** Time limit exceeded ***\n"
+    out = ChildOutcome(ChildStatus.OK, ([], {"write_time": 1.0}), stdout=trace)
+    monkeypatch.setattr(lkh, "run_in_child", lambda *a, **k: out)
+    r = solve_gtsp(layers, home, cost, "lkh", time_limit=30.0)
+    assert r.stopped_by_limit and len(r.order) == 0 and r.cost == math.inf
+    out = ChildOutcome(ChildStatus.OK, ([], {"write_time": 1.0}), stdout="Preprocessing time = 1 sec.\n")
+    monkeypatch.setattr(lkh, "run_in_child", lambda *a, **k: out)
+    with pytest.raises(SolverError, match="invalid tour of 0 nodes"):
+        solve_gtsp(layers, home, cost, "lkh", time_limit=30.0)

@@ -14,6 +14,7 @@ from robotsp.paper import COMPARISON
 from robotsp.paper import SIZES as PAPER_SIZES
 from robotsp.results import relative_gap
 from robotsp.robot import load_robot
+from robotsp.robots import DEFAULT_ROBOT
 from robotsp.scene import default_scene
 from robotsp.tasks import airbus_panel
 
@@ -42,7 +43,7 @@ def _num(v) -> str:
 def run() -> list[str]:
     limit = float(os.environ.get("ROBOTSP_BENCH_GTSP_LIMIT", "30"))
     panel = airbus_panel()
-    robot = load_robot("ur5", default_scene(panel))
+    robot = load_robot(DEFAULT_ROBOT, default_scene(panel))
     methods = [
         ("robotsp", {}),
         ("tsp_cspace", {}),

@@ -28,8 +28,8 @@ def synthetic_layers(n_layers: int = 245, mean_size: int = 29, d: int = 6, seed:
 
 
 def panel_layers():
-    """The real 245-hole π/4 layers of the UR5 in RoboTSP's two_opt visiting order, its home and joint
-    weights."""
+    """The real 245-hole π/4 layers of the default robot in RoboTSP's two_opt visiting order, its home and
+    joint weights."""
     from ..problem import make_problem
     from ..tasks import airbus_panel
     from ..tsp import solve_tsp
@@ -60,7 +60,7 @@ def run(
 ) -> list[str]:
     """Time every registered metric over all edges home -> L0 -> ... -> L_{n-1} -> home, and the DP with it.
 
-    ``layers``/``home``/``weights`` default to the real 245-hole π/4 panel graph of the UR5
+    ``layers``/``home``/``weights`` default to the real 245-hole π/4 panel graph of the default robot
     (``panel_layers``)."""
     if layers is None:
         layers, home, weights = panel_layers()

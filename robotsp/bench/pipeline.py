@@ -8,13 +8,14 @@ import numpy as np
 
 from robotsp import make_problem, solve
 from robotsp.robot import load_robot
+from robotsp.robots import DEFAULT_ROBOT
 from robotsp.scene import default_scene
 from robotsp.tasks import airbus_panel
 
 
 def run(repeats: int = 3) -> list[str]:
     tasks = airbus_panel()
-    robot = load_robot("ur5", default_scene(tasks))
+    robot = load_robot(DEFAULT_ROBOT, default_scene(tasks))
     best = None
     for _ in range(repeats):
         t0 = time.process_time()

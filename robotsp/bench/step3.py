@@ -13,6 +13,7 @@ from robotsp.execution import execute
 from robotsp.experiments import subset
 from robotsp.paper import COMPARISON, SIZES
 from robotsp.robot import load_robot
+from robotsp.robots import DEFAULT_ROBOT
 from robotsp.scene import default_scene
 from robotsp.tasks import airbus_panel
 
@@ -21,7 +22,7 @@ PAPER_EXECUTION = COMPARISON["robotsp"]["execution_time"]  # s, Denso VS060
 
 def run() -> list[str]:
     panel = airbus_panel()
-    robot = load_robot("ur5", default_scene(panel))
+    robot = load_robot(DEFAULT_ROBOT, default_scene(panel))
     t0 = time.process_time()
     sol = execute(solve(panel, robot, step_size=np.pi / 4), robot, seed=0)
     total = time.process_time() - t0
@@ -33,7 +34,7 @@ def run() -> list[str]:
         f"  legs: {kinds.get('straight', 0)} straight, {kinds.get('rrt_connect', 0)} RRT-Connect, "
         f"{len(sol.failures)} failed of {len(sol.legs)} "
         f"({100 * kinds.get('straight', 0) / len(sol.legs):.1f} % straight)",
-        "execution time by number of holes (random subsets, seed 0; ours UR5 + drill vs paper Denso VS060):",
+        f"execution time by number of holes (random subsets, seed 0; ours {DEFAULT_ROBOT}, paper VS060):",
     ]
     for n, paper in zip(SIZES, PAPER_EXECUTION):
         tasks = subset(panel, n, seed=0)

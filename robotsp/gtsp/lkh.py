@@ -150,6 +150,8 @@ class LKH:
             lkh_preprocessing_time=float(pre.group(1)) if pre else None,
         )
         tour = np.asarray(tour, dtype=np.int64) - 1  # LKH tours are 1-based
+        if len(tour) == 0 and info["lkh_time_limit_hit"]:  # its time limit struck before a first tour
+            return GTSPAnswer(None, stopped_by_limit=True, info=info)
         if len(tour) != N or np.any(np.sort(tour) != np.arange(N)):
             raise SolverError(f"LKH (elkai) returned an invalid tour of {len(tour)} nodes for {N}")
         proper = is_proper_noon_bean(tour, cluster)
