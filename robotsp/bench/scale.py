@@ -1,7 +1,7 @@
 """Step 1 at scale: the neighbour-list search and LKH on coordinates, 245 to ~100,000 targets, one core.
 
-Every measurement runs in a fresh process so its peak resident memory (``ru_maxrss``, interpreter and
-imports included) is its own; times are CPU seconds of that process. Targets are the 245 panel holes and
+Every measurement runs in a fresh process so its peak resident memory (interpreter and imports included)
+is its own; times are CPU seconds of that process. Targets are the 245 panel holes and
 regular grids over the panel area (``robotsp.grid``), each with the home's tool position as a node."""
 
 from __future__ import annotations
@@ -26,7 +26,14 @@ PREFIXES = (25, 50, 100, 150, 200, 245)
 
 
 def _peak_gb() -> float:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6  # Linux reports kB
+    """This process's peak resident memory (GB): Linux's VmHWM, which starts afresh at exec, where
+    ``ru_maxrss`` keeps the forking parent's resident size; ``ru_maxrss`` elsewhere."""
+    try:
+        with open("/proc/self/status") as f:
+            kb = next(int(line.split()[1]) for line in f if line.startswith("VmHWM:"))
+    except (OSError, StopIteration, ValueError):
+        kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # Linux reports kB
+    return kb / 1e6
 
 
 def _tasks(case: str):
