@@ -244,6 +244,24 @@ def _f_set_prev(W, u, v):
     W[1][k if k >= 0 else _SCRATCH] = v
 
 
+@_inline
+def _relax(pool, m, off, a, b, v, v2, back, s, h):
+    """One layer of a layered shortest path: v (best costs into a's configurations) becomes the best costs
+    into b's, their argmins in back[s]; with h >= 0 only b's configuration h stays reachable."""
+    for jb in range(m[b]):
+        best = np.inf
+        arg = 0
+        for ja in range(m[a]):
+            t = v[ja] + _ec(pool, m, off, a, ja, b, jb)
+            if t < best:
+                best = t
+                arg = ja
+        v2[jb] = best if (h < 0) | (h == jb) else np.inf
+        back[s, jb] = arg
+    for jb in range(m[b]):
+        v[jb] = v2[jb]
+
+
 @_jit
 def _chain(P, W, x0, c0, xe, ce, nrun):
     """Best configurations of the freed run W.run[:nrun] between the fixed (x0, c0) and (xe, ce): a
@@ -262,20 +280,7 @@ def _chain(P, W, x0, c0, xe, ce, nrun):
         e = _find(P, a, b)
         if e < 0:
             return np.inf
-        off = nb_off[e]
-        ma, mb = m[a], m[b]
-        for jb in range(mb):
-            best = np.inf
-            arg = 0
-            for ja in range(ma):
-                t = v[ja] + _ec(pool, m, off, a, ja, b, jb)
-                if t < best:
-                    best = t
-                    arg = ja
-            v2[jb] = best
-            back[s, jb] = arg
-        for jb in range(mb):
-            v[jb] = v2[jb]
+        _relax(pool, m, nb_off[e], a, b, v, v2, back, s, -1)
     rl = run[nrun - 1]
     e = _find(P, rl, xe)
     if e < 0:
@@ -641,21 +646,7 @@ def _cluster_opt(P, S, Q, D, fs, counters, eps, verify, forced):
         e = _find(P, a, b)
         if e < 0:
             return False
-        off = nb_off[e]
-        ma, mb = m[a], m[b]
-        h = hold[b] if forced else -1
-        for jb in range(mb):
-            best = np.inf
-            arg = 0
-            for ja in range(ma):
-                t = v[ja] + _ec(pool, m, off, a, ja, b, jb)
-                if t < best:
-                    best = t
-                    arg = ja
-            v2[jb] = best if (h < 0) | (h == jb) else np.inf
-            back[s, jb] = arg
-        for jb in range(mb):
-            v[jb] = v2[jb]
+        _relax(pool, m, nb_off[e], a, b, v, v2, back, s, hold[b] if forced else -1)
     total = v[0]
     if not (total < fs[0] - eps or (forced and total < np.inf)):
         return False

@@ -285,26 +285,12 @@ def discretization(
             ns = sorted(d["n"].unique())
             for m in ns:
                 dm = d[d["n"] == m]
-                if paper:
-                    ax.plot(
-                        dm["_x"],
-                        dm[y],
-                        "k--",
-                        marker="s",
-                        mfc="none",
-                        lw=1.3,
-                        label=f"{paper_label}, {m} holes",
-                    )
-                else:
-                    ax.plot(
-                        dm["_x"],
-                        dm[y],
-                        "-",
-                        color="C0",
-                        marker="o",
-                        lw=1.8,
-                        label=f"{ours_label(data)}, {m} holes",
-                    )
+                style = (
+                    {"ls": "--", "color": "k", "marker": "s", "mfc": "none", "lw": 1.3, "label": paper_label}
+                    if paper
+                    else {"ls": "-", "color": "C0", "marker": "o", "lw": 1.8, "label": ours_label(data)}
+                )
+                ax.plot(dm["_x"], dm[y], **{**style, "label": f"{style['label']}, {m} holes"})
     a_t.set_yscale("log")
     a_t.set_ylabel("CPU time [s]")
     a_t.set_title("CPU time (Steps 1–3)")

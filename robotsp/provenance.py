@@ -205,12 +205,7 @@ def current() -> Run | None:
 
 def _parameter_names(path: Path) -> list[str]:
     """The variables assigned at the top level of the notebook's cell tagged ``parameters``."""
-    try:
-        nb = json.loads(path.read_text())
-    except OSError:
-        raise InputError(f"notebook {path} does not exist") from None
-    except json.JSONDecodeError as e:
-        raise InputError(f"notebook {path} is not valid JSON: {e}") from None
+    nb = _read_json(path, f"notebook {path} does not exist", f"notebook {path}")
     cells = [c for c in nb.get("cells", []) if "parameters" in c.get("metadata", {}).get("tags", [])]
     if len(cells) != 1:
         raise InputError(f"notebook {path.name} has {len(cells)} cells tagged 'parameters', expected 1")
@@ -430,13 +425,19 @@ def write_sidecar(result: Path | str) -> Path:
 def read_sidecar(path: Path | str) -> Provenance:
     """The record in a sidecar file; InputError naming the file and the key at fault."""
     path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except OSError:
-        raise InputError(f"no provenance sidecar {path}") from None
-    except json.JSONDecodeError as e:
-        raise InputError(f"{path}: not valid JSON: {e}") from None
+    data = _read_json(path, f"no provenance sidecar {path}", str(path))
     return Provenance.from_dict(data, where=str(path.name))
+
+
+def _read_json(path: Path, missing: str, what: str):
+    """The JSON in ``path``; InputError ``missing`` when it cannot be read, or naming ``what`` when it is not
+    JSON."""
+    try:
+        return json.loads(path.read_text())
+    except OSError:
+        raise InputError(missing) from None
+    except json.JSONDecodeError as e:
+        raise InputError(f"{what} is not valid JSON: {e}") from None
 
 
 def figure_metadata(fmt: str) -> dict[str, str | None]:
