@@ -75,8 +75,8 @@ def _plan(
     qa, qb, worker: RobotWorker, robot: Robot, weights, max_displacement: float, time_limit: float, seed: int
 ):
     """plan_segment, and once more with RETRY_FACTOR times the budget when RRT-Connect found no path."""
-    kw = dict(in_collision_batch=worker.in_collision, lower=robot.lower, upper=robot.upper, weights=weights,
-              max_displacement=max_displacement, seed=seed)  # fmt: skip
+    kw = dict(in_collision_batch=worker.in_collision_until_first, lower=robot.lower, upper=robot.upper,
+              weights=weights, max_displacement=max_displacement, seed=seed)  # fmt: skip
     try:
         return plan_segment(qa, qb, time_limit=time_limit, **kw)
     except NoPathError:

@@ -1,6 +1,8 @@
 """Collision-free joint paths between two configurations: the straight joint-space line where it is
 free, else OMPL RRT-Connect followed by shortcutting. Robot-agnostic: collisions come in as a
-batched callable ``in_collision_batch(Q: (N, d)) -> bool (N,)`` (True = in collision)."""
+batched callable ``in_collision_batch(Q: (N, d)) -> bool (N,)`` (True = in collision). The planner only asks
+whether any row collides, so the callable may stop at the first collision (the rows after it then read
+False), as ``RobotWorker.in_collision_until_first`` does."""
 
 from __future__ import annotations
 
@@ -241,8 +243,8 @@ def plan_segment(
         if np.any(q < lower - 1e-9) or np.any(q > upper + 1e-9):
             raise InputError(f"{name} configuration {np.round(q, 4).tolist()} is outside the joint bounds")
 
-    hit = np.asarray(in_collision_batch(np.stack([qa, qb])), dtype=bool)
-    if hit.all():
+    hit = [bool(np.asarray(in_collision_batch(q[None]), dtype=bool)[0]) for q in (qa, qb)]
+    if all(hit):
         raise PlanningError(
             f"start {np.round(qa, 4).tolist()} and goal {np.round(qb, 4).tolist()} are both in collision"
         )

@@ -206,15 +206,23 @@ class RobotWorker:
     def in_collision(self, Q) -> np.ndarray:
         """Bool (N,): True where configuration Q[i] collides (self, tool, or scene) or comes within
         the worker's margin of it, batched in C++."""
+        return self._check(Q, stop_at_first=False)
+
+    def _check(self, Q, *, stop_at_first: bool) -> np.ndarray:
         Q = np.atleast_2d(np.asarray(Q, dtype=float))
         if Q.shape[1] != self.robot.dof:
             raise InputError(f"configurations must have {self.robot.dof} joints, got shape {Q.shape}")
         if len(Q) == 0:
             return np.zeros(0, dtype=bool)
         res = pin.computeCollisionsInParallel(
-            self.num_threads, self._pool, np.asfortranarray(Q.T), True, False
+            self.num_threads, self._pool, np.asfortranarray(Q.T), True, stop_at_first
         )
         return np.asarray(res, dtype=bool)
+
+    def in_collision_until_first(self, Q) -> np.ndarray:
+        """As ``in_collision``, but stopping at the first colliding configuration (the rows after it read
+        False): the answer to "does any of these collide?" at a fraction of the cost when one does."""
+        return self._check(Q, stop_at_first=True)
 
     def colliding_pairs(self, q) -> list[tuple[str, str]]:
         """Names of the geometry pairs in collision at q (for messages and debugging)."""

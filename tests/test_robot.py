@@ -130,3 +130,23 @@ def test_bad_obstacle():
         Shape("b", "box", (1, 1))
     with pytest.raises(InputError, match="unknown shape"):
         Shape("c", "cone", (1,))
+
+
+def test_collision_check_until_first_answers_any_and_stops(ur5):
+    """in_collision_until_first agrees with in_collision on "does any row collide?" and on every row up to
+    the first collision, and skips the rest (a later colliding row reads False)."""
+    w = ur5.worker()
+    rng = np.random.default_rng(3)
+    Q = rng.uniform(ur5.lower, ur5.upper, (400, ur5.dof))
+    full = w.in_collision(Q)
+    assert 0 < full.sum() < len(Q) - 1
+    for lo in range(0, 400, 20):
+        B = Q[lo : lo + 20]
+        ref, first = full[lo : lo + 20], w.in_collision_until_first(B)
+        assert first.any() == ref.any()
+        k = int(np.argmax(ref)) if ref.any() else len(B)
+        assert np.array_equal(first[: k + 1], ref[: k + 1])
+    rows = np.flatnonzero(full)
+    B = Q[[rows[0], rows[1]]]  # two colliding rows: the second is not checked
+    assert w.in_collision(B).tolist() == [True, True]
+    assert w.in_collision_until_first(B).tolist() == [True, False]
