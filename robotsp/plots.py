@@ -81,6 +81,10 @@ def _paper_label() -> str:
     return LABEL
 
 
+#: the paper's values against the free-DoF step: dashed black, hollow squares
+_PAPER_LINE = {"ls": "--", "color": "k", "marker": "s", "mfc": "none", "lw": 1.3}
+
+
 def _color(key, i: int) -> str:
     return COLORS.get(key, f"C{5 + i % 5}")
 
@@ -285,12 +289,12 @@ def discretization(
             ns = sorted(d["n"].unique())
             for m in ns:
                 dm = d[d["n"] == m]
-                style = (
-                    {"ls": "--", "color": "k", "marker": "s", "mfc": "none", "lw": 1.3, "label": paper_label}
+                style, label = (
+                    (_PAPER_LINE, paper_label)
                     if paper
-                    else {"ls": "-", "color": "C0", "marker": "o", "lw": 1.8, "label": ours_label(data)}
+                    else ({"ls": "-", "color": "C0", "marker": "o", "lw": 1.8}, ours_label(data))
                 )
-                ax.plot(dm["_x"], dm[y], **{**style, "label": f"{style['label']}, {m} holes"})
+                ax.plot(dm["_x"], dm[y], label=f"{label}, {m} holes", **style)
     a_t.set_yscale("log")
     a_t.set_ylabel("CPU time [s]")
     a_t.set_title("CPU time (Steps 1–3)")
@@ -578,15 +582,7 @@ def robots(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
         cpu = {paper.step_label(k): v for k, v in paper.DISCRETIZATION_CPU.items()}
         for ax, table in zip(axes, (counts, exec_, cpu)):
             xs = [xpos[s] for s in labels if s in table]
-            ax.plot(
-                xs,
-                [table[s] for s in labels if s in table],
-                "k--",
-                marker="s",
-                mfc="none",
-                lw=1.3,
-                label=_paper_label(),
-            )
+            ax.plot(xs, [table[s] for s in labels if s in table], label=_paper_label(), **_PAPER_LINE)
     axes[0].set_yscale("log")
     axes[2].set_yscale("log")
     titles = (
