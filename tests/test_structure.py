@@ -136,4 +136,3 @@ def test_solve_refuses_an_option_the_method_does_not_take(panel):
     """An option a method does not take is refused by name instead of being ignored."""
     with pytest.raises(robotsp.InputError, match="gtsp_pyvrp does not take option.*tsp"):
         robotsp.solve(panel.first(3), method="gtsp_pyvrp", tsp="exact")
-
