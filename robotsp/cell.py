@@ -28,7 +28,7 @@ from .errors import InputError
 from .files import read_text
 from .ik import sweep_frames
 from .paths import data_dir
-from .robot import Robot, assemble, load_robot
+from .robot import CONTACT_MARGIN, Robot, assemble, load_robot
 from .robots import DEFAULT_ROBOT, ROBOTS, urdf_description
 from .shapes import SIZE_VALUES, Shape, ShapeKind, bvh_model, mesh_arrays
 from .tasks import STANDOFF, Tasks
@@ -43,10 +43,20 @@ DEFAULT_CLEARANCE = 0.005
 #: tools a cell may name instead of describing one (with their default dimensions)
 BUILTIN_TOOLS = {"side_drill": side_drill, "pistol_drill": pistol_drill}
 
-_TOP_KEYS = ("name", "robot", "base", "tool", "obstacles", "standoff", "free_dof", "clearance")
+_TOP_KEYS = (
+    "name",
+    "robot",
+    "base",
+    "tool",
+    "obstacles",
+    "standoff",
+    "free_dof",
+    "clearance",
+    "contact_margin",
+)
 _ROBOT_KEYS = (
     "name", "urdf", "flange", "srdf", "package_dirs", "base_frame", "velocity", "acceleration", "home",
-    "standing_links",
+    "standing_links", "lower", "upper",
 )  # fmt: skip
 _URDF_ONLY = ("flange", "srdf", "package_dirs", "base_frame")
 _TOOL_KEYS = ("name", "tcp", "shapes", "reference_angle")
@@ -195,12 +205,15 @@ class _Spec:
     standoff: float
     free_dof: bool
     clearance: float
+    contact_margin: float = CONTACT_MARGIN
 
 
 def _build(spec: _Spec, path: Path) -> Cell:
     try:
         planned = tuple(grown(s, spec.clearance) for s in spec.obstacles)
         robot = _arm(dict(spec.robot), planned, spec.tool, spec.base)
+        if spec.contact_margin != robot.contact_margin:
+            robot = replace(robot, contact_margin=spec.contact_margin)
     except InputError as e:
         raise InputError(f"{path}: {e}") from None
     return Cell(robot, spec.standoff, spec.free_dof, spec.name, path, spec.clearance, spec.obstacles)
@@ -225,6 +238,7 @@ def _arm(options: dict, obstacles, tool: Tool | None, base: np.ndarray) -> Robot
     return assemble(
         desc, tool or desc.tool, tuple(obstacles), options.get("velocity", desc.velocity),
         options.get("acceleration", desc.acceleration), options.get("home", desc.home), base,
+        options.get("limits"),
     )  # fmt: skip
 
 
@@ -293,9 +307,10 @@ def _read(path: Path) -> _Spec:
         for k, s in enumerate(obstacles):
             if clearance and s.exact:
                 raise InputError(f"obstacles[{k}].exact: an exact mesh cannot be grown by the clearance")
+        margin = _number(data.get("contact_margin", CONTACT_MARGIN), "contact_margin", low=0.0)
     except InputError as e:
         raise InputError(f"{path}: {e}") from None
-    return _Spec(name, robot, base, tool, obstacles, standoff, free_dof, clearance)
+    return _Spec(name, robot, base, tool, obstacles, standoff, free_dof, clearance, margin)
 
 
 def _at(where: str, key) -> str:
@@ -410,6 +425,10 @@ def _robot(spec, folder: Path) -> dict:
     for k in ("velocity", "acceleration", "home"):
         if k in m:
             out[k] = _numbers(m[k], f"robot.{k}", positive=k != "home")
+    if ("lower" in m) != ("upper" in m):
+        raise InputError("robot.lower, robot.upper: give both joint limits, or neither")
+    if "lower" in m:
+        out["limits"] = (_numbers(m["lower"], "robot.lower"), _numbers(m["upper"], "robot.upper"))
     if "standing_links" in m:
         links = m["standing_links"]
         if not isinstance(links, list) or not all(isinstance(v, str) and v for v in links):

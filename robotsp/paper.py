@@ -1,78 +1,72 @@
-"""The published values of Suárez-Ruiz, Lembono & Pham (ICRA 2018), as DataFrames with our result columns,
-so every benchmark and figure compares against one copy of the paper's numbers."""
+"""The paper's raw results (Suárez-Ruiz, Lembono & Pham, ICRA 2018), read from the authors' own
+``benchmarks.hdf5`` (``data/paper_cell/``), as DataFrames with our result columns, and the random target
+subsets their benchmark script drew, so every benchmark and figure compares against one copy of the
+paper's numbers on the paper's own targets.
+
+Nothing here is typed from the paper's text: the tests check the file against a few printed values."""
 
 from __future__ import annotations
+
+from functools import cache
 
 import numpy as np
 import pandas as pd
 
+from .errors import InputError
+from .paths import data_dir
+
 LABEL = "paper, Denso VS060"
+#: subset sizes of every study (the file's ``number_of_targets``)
 SIZES = (25, 50, 100, 150, 200, 245)
 #: free-DoF step sizes of the discretisation study: π / divisor
 DIVISORS = (1, 2, 3, 4, 6, 12)
-NAN = float("nan")
+#: the seed of the authors' benchmark script: np.random.seed(1), then one legacy draw per size in order
+SUBSET_SEED = 1
+#: our names of the file's solvers, metrics and methods, in the file's row order
+TSP_SOLVERS = {b"Exact": "exact", b"2-Opt": "two_opt", b"RNN": "rnn"}
+METRICS = {
+    b"Euclidean": "euclidean",
+    b"Max Joint Difference": "max_joint_diff",
+    b"Linear Interpolation": "linear",
+}
+#: The GLKH rows are labelled GLKH1000, GLKH500, GLKH100, but the script that wrote them ran 100, 500 and
+#: 1000 trials in that row order, and the file agrees: the rows' CPU times rise in that order at every size
+#: (46, 106, 187 s at 25 holes). Named here by the trials run.
+METHODS = {
+    b"GLKH1000": "gtsp_glkh100",
+    b"GLKH500": "gtsp_glkh500",
+    b"GLKH100": "gtsp_glkh1000",
+    b"TSP C-Space": "tsp_cspace",
+    b"RoboTSP": "robotsp",
+}
+#: LKH trials of each GLKH row
+GLKH_TRIALS = {"gtsp_glkh100": 100, "gtsp_glkh500": 500, "gtsp_glkh1000": 1000}
+#: the paper's home (degrees; the authors' script: deg2rad([0, −20, 130, 0, 70, 0]))
+HOME_DEG = (0.0, -20.0, 130.0, 0.0, 70.0, 0.0)
+#: the paper counts Step 2's graph nodes, which include the home twice (start and end)
+HOME_NODES = 2
 
-#: Step 1, tour length (m) of the first n holes, per TSP solver
-TSP_COST = {
-    "exact": (0.6354, 1.271, 2.5, 3.8, 5.16, 6.231),
-    "two_opt": (0.6561, 1.312, 2.604, 3.986, 5.336, 6.429),
-    "rnn": (0.7118, 1.393, 2.829, 4.457, 5.868, 7.183),
-}
-#: Step 1, CPU time (s) per TSP solver
-TSP_CPU = {
-    "exact": (0.0549, 0.611, 14.6, 45.8, 460.0, 1859.0),
-    "two_opt": (0.0011, 0.0092, 0.0315, 0.191, 0.317, 1.03),
-    "rnn": (0.011, 0.041, 0.171, 0.389, 0.720, 1.04),
-}
-#: Step 2, CPU time (s) of edge costs + DP per configuration-space metric
-METRIC_CPU = {
-    "euclidean": (0.0965, 0.308, 0.641, 0.885, 1.08, 1.61),
-    "max_joint_diff": (0.076, 0.241, 0.449, 0.681, 0.839, 1.08),
-    "linear": (11.6, 36.9, 69.8, 106.0, 147.0, 177.0),
-}
-#: task execution time (s) after Step 3, per metric
-METRIC_EXECUTION = {
-    "euclidean": (20.1, 28.4, 42.8, 55.9, 68.2, 80.5),
-    "max_joint_diff": (19.7, 36.1, 43.3, 54.9, 66.7, 78.7),
-    "linear": (19.7, 36.1, 43.3, 56.0, 82.0, 78.8),
-}
-#: Table I: valid configurations per step divisor (π / divisor) and number of holes
-CONFIGURATIONS = {
-    1: (235, 538, 1044, 1548, 2071, 2495),
-    2: (344, 816, 1598, 2368, 3094, 3779),
-    3: (481, 1170, 2287, 3362, 4424, 5418),
-    4: (623, 1505, 2939, 4377, 5668, 6990),
-    6: (952, 2236, 4417, 6528, 8471, 10421),
-    12: (1934, 4428, 8724, 12981, 16811, 20720),
-}
-#: discretisation study at 245 holes, per divisor: total CPU time (s) and execution time (s)
-DISCRETIZATION_CPU = {1: 1.58, 2: 2.62, 3: 4.14, 4: 5.81, 6: 9.71, 12: 25.0}
-DISCRETIZATION_EXECUTION = {1: 94.5, 2: 82.3, 3: 79.2, 4: 78.7, 6: 78.0, 12: 74.7}
-#: comparison of methods per size; NaN where the paper's run failed (GLKH at 200 and 245 holes,
-#: TSP in C-space's execution at 200) or gives no per-size value (GLKH's CPU time)
-COMPARISON = {
-    "gtsp_glkh": {
-        "cpu_time": (NAN,) * 6,
-        "cspace_cost": (10.75, 16.42, 22.12, 30.32, NAN, NAN),
-        "execution_time": (17.7, 28.6, 39.3, 62.4, NAN, NAN),
-    },
-    "tsp_cspace": {
-        "cpu_time": (31.1, 32.0, 44.4, 39.7, 48.1, 58.2),
-        "cspace_cost": (37.5, 45.4, 59.0, 67.5, 73.6, 78.3),
-        "execution_time": (56.7, 61.4, 88.5, 98.0, NAN, 135.1),
-    },
-    "robotsp": {
-        "cpu_time": (5.35, 15.1, 10.8, 17.6, 20.2, 22.2),
-        "cspace_cost": (13.7, 18.9, 25.4, 30.2, 34.2, 39.2),
-        "execution_time": (19.7, 36.1, 43.3, 54.9, 66.7, 78.6),
-    },
-}
-#: GLKH's CPU time (s) is only given as a range over its three settings and all sizes
-GLKH_CPU_RANGE = (45.9, 9081.0)
-GLKH_NOTE = (
-    f"GLKH CPU time {GLKH_CPU_RANGE[0]:g}–{GLKH_CPU_RANGE[1]:g} s over three settings, no per-size "
-    "values; cost and execution time are the best setting's; GLKH failed at 200 and 245 holes"
-)
+
+def results_path():
+    return data_dir() / "paper_cell" / "benchmarks.hdf5"
+
+
+@cache
+def raw() -> dict[str, np.ndarray]:
+    """Every dataset of ``benchmarks.hdf5``, by its path in the file."""
+    import h5py
+
+    out: dict[str, np.ndarray] = {}
+    try:
+        with h5py.File(results_path(), "r") as f:
+            f.visititems(lambda name, obj: out.__setitem__(name, obj[()]) if hasattr(obj, "shape") else None)
+    except OSError as e:
+        raise InputError(f"{results_path()}: cannot read the paper's results: {e}") from None
+    sizes = tuple(int(n) for n in out["discretization/number_of_targets"])
+    steps = out["discretization/step_sizes"]
+    if sizes != SIZES or not np.allclose(steps, np.pi / np.array(DIVISORS)):
+        raise InputError(f"{results_path()}: unexpected sizes {sizes} or step sizes {steps.tolist()}")
+    return out
 
 
 def step_label(divisor: int) -> str:
@@ -80,61 +74,96 @@ def step_label(divisor: int) -> str:
     return "π" if divisor == 1 else f"π/{divisor}"
 
 
-def _long(table: dict, key: str, value: str) -> pd.DataFrame:
-    """{variant: per-size values} → rows (n, key, value) in size order, then variant order."""
-    return pd.DataFrame(
-        [{"n": n, key: k, value: float(v[i])} for i, n in enumerate(SIZES) for k, v in table.items()]
-    )
+def subsets() -> dict[int, np.ndarray]:
+    """The paper's target subsets (row indices into the 245 holes) per size: ``np.random.seed(1)``, then
+    ``np.random.choice(245, n, replace=False)`` for n = 25, 50, …, 245 in that order (legacy generator)."""
+    rng = np.random.RandomState(SUBSET_SEED)
+    return {n: rng.choice(SIZES[-1], size=n, replace=False) for n in SIZES}
+
+
+def subset(n: int) -> np.ndarray:
+    """The paper's subset of ``n`` holes (n one of SIZES), in the order it was drawn."""
+    if n not in SIZES:
+        raise InputError(f"paper subset: n must be one of {', '.join(map(str, SIZES))}, got {n!r}")
+    return subsets()[n]
+
+
+def targets() -> np.ndarray:
+    """(245, 6) x, y, z, dx, dy, dz of the holes, as the authors' script stored them."""
+    return raw()["targets"]
+
+
+def _table(group: str, names: dict, key: str, columns: dict[str, str]) -> pd.DataFrame:
+    """Rows (n, key, columns…) from ``group``'s (variant × size) datasets, inf (a failed run) as NaN."""
+    r = raw()
+    labels = [names[v] for v in r[f"{group}/{_rows(group)}"]]
+    rows = []
+    for j, n in enumerate(SIZES):
+        for i, name in enumerate(labels):
+            row = {"n": n, key: name}
+            for col, ds in columns.items():
+                v = float(r[f"{group}/{ds}"][i, j])
+                row[col] = v if np.isfinite(v) else float("nan")
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _rows(group: str) -> str:
+    return {"tsp": "solvers", "metric": "metrics", "others": "methods"}[group]
 
 
 def tsp_solvers() -> pd.DataFrame:
-    """Step 1 solvers: columns n, solver, cost (m), cpu_time (s)."""
-    df = _long(TSP_COST, "solver", "cost")
-    df["cpu_time"] = _long(TSP_CPU, "solver", "cpu_time")["cpu_time"]
-    return df
+    """Step 1 solvers on the first n holes (no home): columns n, solver, cost (m), cpu_time (s),
+    optimality_gap (%)."""
+    return _table(
+        "tsp",
+        TSP_SOLVERS,
+        "solver",
+        {"cost": "cost", "cpu_time": "cpu_time", "optimality_gap": "optimality_gap"},
+    )
 
 
 def metrics() -> pd.DataFrame:
-    """Configuration-space metrics: columns n, metric, cpu_time (Step 2, s), execution_time (s)."""
-    df = _long(METRIC_CPU, "metric", "cpu_time")
-    df["execution_time"] = _long(METRIC_EXECUTION, "metric", "execution_time")["execution_time"]
-    return df
-
-
-def configurations() -> pd.DataFrame:
-    """Table I: columns n, step_label, step (rad), num_configurations."""
-    return pd.DataFrame(
-        [
-            {"n": n, "step_label": step_label(d), "step": np.pi / d, "num_configurations": c[i]}
-            for i, n in enumerate(SIZES)
-            for d, c in CONFIGURATIONS.items()
-        ]
-    )
+    """Configuration-space metrics on the paper's subsets: columns n, metric, cpu_time (Step 2, s),
+    execution_time (s)."""
+    return _table("metric", METRICS, "metric", {"cpu_time": "cpu_time", "execution_time": "execution_time"})
 
 
 def discretization() -> pd.DataFrame:
-    """Discretisation at 245 holes: columns n, step_label, step (rad), cpu_time (s), execution_time (s)."""
-    return pd.DataFrame(
-        [
-            {
-                "n": SIZES[-1],
-                "step_label": step_label(d),
-                "step": np.pi / d,
-                "cpu_time": DISCRETIZATION_CPU[d],
-                "execution_time": DISCRETIZATION_EXECUTION[d],
-            }
-            for d in DIVISORS
-        ]
-    )
+    """The discretisation study, all 36 cells: columns n, step_label, step (rad), num_configurations (Step
+    2's graph nodes, the home twice included), cpu_time (Steps 1–2 with IK, s), execution_time (s)."""
+    r = raw()
+    rows = []
+    for j, n in enumerate(SIZES):
+        for i, d in enumerate(DIVISORS):
+            rows.append({
+                "n": n, "step_label": step_label(d), "step": np.pi / d,
+                "num_configurations": int(r["discretization/number_of_configurations"][i, j]),
+                "cpu_time": float(r["discretization/cpu_time"][i, j]),
+                "execution_time": float(r["discretization/execution_time"][i, j]),
+            })  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def configurations() -> pd.DataFrame:
+    """Table I and its unpublished cells: columns n, step_label, step (rad), num_configurations."""
+    return discretization()[["n", "step_label", "step", "num_configurations"]]
 
 
 def comparison() -> pd.DataFrame:
-    """Methods compared: columns n, method (robotsp, tsp_cspace, gtsp_glkh), cpu_time (s), cspace_cost,
-    execution_time (s); NaN where the paper reports a failure or no per-size value (see GLKH_NOTE)."""
-    return pd.DataFrame(
-        [
-            {"n": n, "method": m, **{col: float(v[i]) for col, v in cols.items()}}
-            for i, n in enumerate(SIZES)
-            for m, cols in COMPARISON.items()
-        ]
-    )
+    """Methods compared on the paper's subsets: columns n, method (gtsp_glkh100/500/1000, tsp_cspace,
+    robotsp), cpu_time (s), cspace_cost, execution_time (s); NaN where the paper's run failed."""
+    return _table(
+        "others", METHODS, "method",
+        {"cpu_time": "cpu_time", "cspace_cost": "cspace_cost", "execution_time": "execution_time"},
+    )  # fmt: skip
+
+
+def value(table: str, n: int, key: str, column: str) -> float:
+    """One of the paper's numbers: ``value("comparison", 245, "robotsp", "execution_time")``."""
+    df = globals()[table]()
+    key_col = next(c for c in ("solver", "metric", "step_label", "method") if c in df.columns)
+    row = df[(df.n == n) & (df[key_col] == key)]
+    if len(row) != 1:
+        raise InputError(f"paper {table}: no single row for n={n}, {key_col}={key!r}")
+    return float(row[column].iloc[0])

@@ -53,6 +53,8 @@ class Robot:
     tool: Tool
     obstacles: tuple[Shape, ...] = ()
     base: np.ndarray = field(default_factory=lambda: np.eye(4))
+    #: bodies closer than this (m) count as colliding in every check robotsp plans with
+    contact_margin: float = CONTACT_MARGIN
 
     @property
     def dof(self) -> int:
@@ -112,10 +114,10 @@ class Robot:
             self.model, self.model.frames[self.base_frame].name, self.flange_name, name=self.name
         )
 
-    def worker(self, num_threads: int = 1, margin: float = CONTACT_MARGIN) -> RobotWorker:
+    def worker(self, num_threads: int = 1, margin: float | None = None) -> RobotWorker:
         """Scratch space for collision checks and kinematics; one per thread (they are not shared). Bodies
         closer than ``margin`` (m) count as colliding; 0 checks contact itself (to verify samples)."""
-        return RobotWorker(self, num_threads, margin)
+        return RobotWorker(self, num_threads, self.contact_margin if margin is None else margin)
 
     def within_limits(self, Q) -> np.ndarray:
         Q = np.atleast_2d(Q)
@@ -268,10 +270,12 @@ def load_robot(
     srdf=None,
     package_dirs=(),
     base_frame: str = "",
+    limits=None,
 ) -> Robot:
     """A registered arm (``name``) or a user's (``urdf`` + ``flange`` [+ ``srdf``, ``package_dirs``,
     ``base_frame``]) with its tool (default: the description's), the obstacles, its limits and home
-    (default: the description's), standing at ``base`` (4×4 in the world; default: the origin)."""
+    (default: the description's), standing at ``base`` (4×4 in the world; default: the origin); ``limits``
+    (lower, upper) narrows the URDF's joint position limits."""
     if urdf is not None:
         if flange is None:
             raise InputError("a robot from a URDF needs its flange frame (--flange FRAME)")
@@ -286,6 +290,7 @@ def load_robot(
         desc.acceleration if acceleration is None else acceleration,
         desc.home if home is None else home,
         np.eye(4) if base is None else base,
+        limits,
     )
 
 
@@ -300,13 +305,18 @@ def _urdf_text(desc: RobotDescription) -> str:
     return resolve_packages(desc.urdf_path, desc.package_map, desc.name)
 
 
-def assemble(desc: RobotDescription, tool: Tool, obstacles, velocity, acceleration, home, base) -> Robot:
+def assemble(
+    desc: RobotDescription, tool: Tool, obstacles, velocity, acceleration, home, base, limits=None
+) -> Robot:
     """Build the Robot of a description: model (reduced, placed at ``base``), collision model (hulls if the
-    description asks, tool shapes on their own frame, obstacles) and collision pairs, limits and home."""
+    description asks, tool shapes on their own frame, obstacles) and collision pairs, limits (the URDF's,
+    narrowed by ``limits`` = (lower, upper) where given) and home."""
     what = f"robot {desc.name}"
     model, cmodel = load_urdf(
         desc.urdf_path, packages=desc.package_map, package_dirs=desc.package_dirs, name=desc.name
     )
+    if limits is not None:
+        _narrow(model, limits, what)
     if desc.removed_joints:
         missing = [j for j in desc.removed_joints if not model.existJointName(j)]
         if missing:
@@ -384,6 +394,24 @@ def assemble(desc: RobotDescription, tool: Tool, obstacles, velocity, accelerati
     if robot.worker().in_collision(home)[0]:
         raise InputError(f"{what}: home {home.tolist()} is in collision: {colliding_pairs(robot, home)}")
     return robot
+
+
+def _narrow(model: pin.Model, limits, what: str) -> None:
+    """Narrow the model's joint position limits to ``limits`` = (lower, upper), within the URDF's (a value
+    beyond the URDF's limit keeps the URDF's)."""
+    lo, hi = (np.asarray(v, dtype=float) for v in limits)
+    if (
+        lo.shape != (model.nq,)
+        or hi.shape != (model.nq,)
+        or not (np.isfinite(lo).all() and np.isfinite(hi).all())
+    ):
+        raise InputError(f"{what}: joint limits need {model.nq} finite lower and upper values")
+    if np.any(lo > hi):
+        raise InputError(f"{what}: a lower joint limit is above its upper one: {lo.tolist()} > {hi.tolist()}")
+    lo, hi = np.maximum(lo, model.lowerPositionLimit), np.minimum(hi, model.upperPositionLimit)
+    if np.any(lo > hi):
+        raise InputError(f"{what}: joint limits {lo.tolist()}…{hi.tolist()} leave no range within the URDF's")
+    model.lowerPositionLimit, model.upperPositionLimit = lo, hi
 
 
 def _place(model: pin.Model, cmodel: pin.GeometryModel, base: pin.SE3) -> None:

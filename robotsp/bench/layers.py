@@ -5,27 +5,27 @@ from __future__ import annotations
 
 import numpy as np
 
+from robotsp import paper
+from robotsp.cell import default_cell
 from robotsp.experiments import subset
 from robotsp.ik import compute_layers
-from robotsp.paper import CONFIGURATIONS, DIVISORS, SIZES, step_label
+from robotsp.paper import DIVISORS, HOME_NODES, SIZES, step_label
 from robotsp.results import relative_gap
-from robotsp.robot import load_robot
 from robotsp.robots import DEFAULT_ROBOT
-from robotsp.scene import default_scene
 from robotsp.tasks import airbus_panel
 
 STEPS = {step_label(d): d for d in DIVISORS}
-PAPER = {step_label(d): counts for d, counts in CONFIGURATIONS.items()}  # the paper's Table I (Denso VS060)
 
 
-def configuration_counts(tasks=None, robot=None, sizes=SIZES, steps=STEPS, seed: int = 0) -> dict:
-    """{step label: ([count for each size], holes without any configuration)}; the n holes are the seeded
-    random subset every sweep uses (all for n = len)."""
+def configuration_counts(tasks=None, cell=None, sizes=SIZES, steps=STEPS, seed: int = 0) -> dict:
+    """{step label: ([count for each size], holes without any configuration)}; the n holes are the paper's
+    own subsets (``experiments.subset``), the cell the paper's."""
     tasks = tasks or airbus_panel()
-    robot = robot or load_robot(DEFAULT_ROBOT, default_scene(tasks))
+    cell = cell or default_cell()
+    targets = cell.targets(tasks)
     out = {}
     for label, div in steps.items():
-        L = compute_layers(tasks, robot, np.pi / div, skip_unreachable=True)
+        L = compute_layers(targets, cell.robot, np.pi / div, skip_unreachable=True)
         counts = [int(L.counts[np.isin(L.targets, subset(tasks, n, seed).indices)].sum()) for n in sizes]
         out[label] = (counts, len(L.skipped))
     return out
@@ -33,12 +33,17 @@ def configuration_counts(tasks=None, robot=None, sizes=SIZES, steps=STEPS, seed:
 
 def run() -> list[str]:
     counts = configuration_counts()
-    lines = [f"{DEFAULT_ROBOT}: ours (paper); random subsets, seed 0",
-             "step     " + "".join(f"{n:>14}" for n in SIZES) + "   vs paper  unreachable"]  # fmt: skip
+    ref = paper.configurations().pivot(index="step_label", columns="n", values="num_configurations")
+    head = f"{DEFAULT_ROBOT}, the paper's cell: ours + {HOME_NODES} home nodes (paper); the paper's subsets"
+    lines = [head,
+             "step     " + "".join(f"{n:>14}" for n in SIZES) + "  worst vs paper  unreachable"]  # fmt: skip
+    worst_all = 0.0
     for label, (row, unreachable) in counts.items():
-        cells = "".join(f"{c:>7} ({p:>5})" for c, p in zip(row, PAPER[label]))
-        lines.append(
-            f"{label:<8} {cells} {100 * relative_gap(row[-1], PAPER[label][-1]):+8.1f} % {unreachable:>6}"
-        )
-    lines.append("goal: within ±10 % of the paper at π/2 … π/12 for all 245 holes")
+        ours = [c + HOME_NODES for c in row]
+        theirs = [int(ref.at[label, n]) for n in SIZES]
+        cells = "".join(f"{c:>7} ({p:>5})" for c, p in zip(ours, theirs, strict=True))
+        worst = max((relative_gap(c, p) for c, p in zip(ours, theirs, strict=True)), key=abs)
+        worst_all = max(worst_all, abs(worst))
+        lines.append(f"{label:<8} {cells} {100 * worst:+8.2f} % {unreachable:>6}")
+    lines.append(f"largest difference over the 36 cells: {100 * worst_all:.2f} % (goal: within ±1 %)")
     return lines

@@ -6,33 +6,30 @@ import os
 
 import numpy as np
 
-from robotsp import make_problem, solve
+from robotsp import make_problem, paper, solve
+from robotsp.cell import default_cell
 from robotsp.errors import InputError
 from robotsp.execution import execute
 from robotsp.experiments import subset
-from robotsp.paper import COMPARISON
 from robotsp.paper import SIZES as PAPER_SIZES
 from robotsp.results import relative_gap
-from robotsp.robot import load_robot
-from robotsp.robots import DEFAULT_ROBOT
-from robotsp.scene import default_scene
 from robotsp.tasks import airbus_panel
 
 SIZES = (8,) + PAPER_SIZES
 
 
 def _paper_line(n: int) -> str:
-    """The paper's RoboTSP CPU, cost, exec; best GLKH cost, exec; TSP C-space cost, exec at n holes."""
-    k = PAPER_SIZES.index(n)
-    r, g, c = (COMPARISON[m] for m in ("robotsp", "gtsp_glkh", "tsp_cspace"))
+    """The paper's RoboTSP CPU, cost, exec; GLKH (1000 trials) cost, exec; TSP C-space cost, exec at n."""
+    ref = paper.comparison().set_index(["method", "n"])
+    r, g, c = (ref.loc[(m, n)] for m in ("robotsp", "gtsp_glkh1000", "tsp_cspace"))
 
     def pair(m):
-        cost, et = m["cspace_cost"][k], m["execution_time"][k]
-        return "failed" if np.isnan(cost) else f"{cost:g} {'failed' if np.isnan(et) else f'{et:g} s'}"
+        cost, et = m["cspace_cost"], m["execution_time"]
+        return "failed" if np.isnan(cost) else f"{cost:.4g} {'failed' if np.isnan(et) else f'{et:.4g} s'}"
 
     return (
-        f"RoboTSP {r['cpu_time'][k]:g} s {r['cspace_cost'][k]:g} {r['execution_time'][k]:g} s"
-        f" | GLKH {pair(g)} | C-space {pair(c)}"
+        f"RoboTSP {r['cpu_time']:.4g} s {r['cspace_cost']:.4g} {r['execution_time']:.4g} s"
+        f" | GLKH 1000 trials {pair(g)} | C-space {pair(c)}"
     )
 
 
@@ -43,7 +40,8 @@ def _num(v) -> str:
 def run() -> list[str]:
     limit = float(os.environ.get("ROBOTSP_BENCH_GTSP_LIMIT", "30"))
     panel = airbus_panel()
-    robot = load_robot(DEFAULT_ROBOT, default_scene(panel))
+    cell = default_cell()
+    robot = cell.robot
     methods = [
         ("robotsp", {}),
         ("tsp_cspace", {}),
@@ -52,13 +50,13 @@ def run() -> list[str]:
         ("exact", {}),
     ]
     lines = [
-        f"GTSP time limit {limit:g} s (ROBOTSP_BENCH_GTSP_LIMIT); random subsets, seed 0; "
+        f"GTSP time limit {limit:g} s (ROBOTSP_BENCH_GTSP_LIMIT); the paper's subsets; "
         "cost = C-space cost (max_joint_diff); exec = task execution time",
         f"{'n':>4} {'method':<11} {'CPU s':>8} {'cost':>8} {'exec s':>8} {'gap':>8}",
     ]
     for n in SIZES:
         tasks = subset(panel, n, seed=0)
-        problem = make_problem(tasks, robot)
+        problem = make_problem(tasks, cell)
         rows, exact_cost = [], None
         for name, opts in methods:
             try:

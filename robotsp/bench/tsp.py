@@ -3,18 +3,19 @@ figures."""
 
 from __future__ import annotations
 
-from ..paper import SIZES, TSP_COST, TSP_CPU
+from .. import paper
+from ..paper import SIZES
 from ..results import relative_gap
 from ..tasks import airbus_panel
 from ..tsp import solve_tsp
 
 SOLVERS = ("exact", "two_opt", "rnn", "lkh")
-PAPER_EXACT_CPU = TSP_CPU["exact"]
 
 
 def run() -> list[str]:
     """Solve every prefix with every solver; return a cost/gap table and a CPU-time table."""
     pts = airbus_panel().positions  # the paper's order: the benchmark takes the first n
+    ref = paper.tsp_solvers().set_index(["solver", "n"])
     res = {(n, s): solve_tsp(pts[:n], solver=s) for n in SIZES for s in SOLVERS}
     cost = [
         "tour length (m), ours [paper]; gap = cost / exact - 1",
@@ -22,12 +23,12 @@ def run() -> list[str]:
         f" {'lkh':>7} {'gap':>6}",
     ]
     cpu = ["CPU time (s)", f"{'n':>4} {'exact':>8} {'[paper]':>9} {'two_opt':>8} {'rnn':>8} {'lkh':>8}"]
-    for k, n in enumerate(SIZES):
+    for n in SIZES:
         ex = res[n, "exact"].cost
 
-        def col(s, n=n, k=k):
+        def col(s, n=n):
             r = res[n, s]
-            paper = f" [{TSP_COST[s][k]:.4g}]" if s in TSP_COST else ""
+            paper = f" [{ref.at[(s, n), 'cost']:.4g}]" if (s, n) in ref.index else ""
             return f"{r.cost:.4f}{paper}".rjust(16 if paper else 7)
 
         def gap(s, n=n, ex=ex):
@@ -38,13 +39,13 @@ def run() -> list[str]:
             f"{col('two_opt')} {gap('two_opt')} {col('rnn')} {gap('rnn')} {col('lkh')} {gap('lkh')}"
         )
         cpu.append(
-            f"{n:>4} {res[n, 'exact'].cpu_time:8.3f} {PAPER_EXACT_CPU[k]:>9g} "
+            f"{n:>4} {res[n, 'exact'].cpu_time:8.3f} {ref.at[('exact', n), 'cpu_time']:>9.4g} "
             + " ".join(f"{res[n, s].cpu_time:8.3f}" for s in SOLVERS[1:])
         )
     last = res[SIZES[-1], "exact"]
     summary = (
         f"exact at {SIZES[-1]} holes: {'proved optimal' if last.optimal else 'NOT proved'} "
         f"({last.cost:.4f} m, bound {last.bound:.4f}) in {last.cpu_time:.2f} s CPU "
-        f"(paper: {PAPER_EXACT_CPU[-1]:g} s)"
+        f"(paper: {ref.at[('exact', SIZES[-1]), 'cpu_time']:.4g} s)"
     )
     return cost + [""] + cpu + ["", summary]

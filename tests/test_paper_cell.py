@@ -1,0 +1,113 @@
+"""The paper's cell converted from the authors' OpenRAVE files: the holes land on the panel's task file,
+the DAE's chain equals DENSO's URDF, OpenRAVE's conventions (half extents, cylinders along y, rotations
+composed from the left) are applied, and the shipped cell file is a fresh conversion."""
+
+import importlib.util
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from robotsp import paper_cell
+from robotsp.cell import load_cell
+from robotsp.paths import data_dir, project_root
+from robotsp.robots import ROBOTS
+from robotsp.shapes import ShapeKind
+from robotsp.tasks import load_tasks
+
+
+def test_the_panel_holes_land_on_the_task_file():
+    """The 245 hole* bodies of panel.kinbody.xml, placed as the environment file places the panel, are the
+    rows of data/airbus_panel.csv (positions and drilling directions, ≤ 1e-9)."""
+    P, D = paper_cell.holes()
+    tasks = load_tasks()
+    assert P.shape == (245, 3)
+    np.testing.assert_allclose(P, tasks.positions, atol=1e-9)
+    np.testing.assert_allclose(D, tasks.directions, atol=1e-9)
+
+
+def test_dae_chain_equals_the_urdf_at_random_configurations():
+    """The flange (J6) of DENSO's URDF and link6 of the authors' DAE agree at 20 random configurations."""
+    model, _ = ROBOTS.get("denso_vs060").load()
+    data = model.createData()
+    flange = model.getFrameId(paper_cell.FLANGE)
+    rng = np.random.default_rng(3)
+    for q in rng.uniform(-np.pi, np.pi, (20, 6)):
+        pin.framesForwardKinematics(model, data, q)
+        np.testing.assert_allclose(paper_cell.dae_forward_kinematics(q), data.oMf[flange].homogeneous, atol=1e-9)
+
+
+def test_dae_chain_differs_where_a_joint_is_offset():
+    """The DAE's FK is not a constant: moving J1 by 90° turns link6 about z (so the test above can fail)."""
+    a = paper_cell.dae_forward_kinematics(np.zeros(6))
+    b = paper_cell.dae_forward_kinematics([np.pi / 2, 0, 0, 0, 0, 0])
+    Rz = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    np.testing.assert_allclose(b[:3, 3], Rz @ a[:3, 3], atol=1e-12)
+    assert not np.allclose(a, b)
+
+
+def test_joint_limits_are_the_dae_s():
+    """J1 ±170°, J2 ±120°, J3 −125…155°, J4 ±270°, J5 ±95°, J6 ±185° (the DAE's degrees)."""
+    lo, hi = paper_cell.dae_joint_limits()
+    np.testing.assert_allclose(np.degrees(lo), [-170, -120, -125, -270, -95, -185])
+    np.testing.assert_allclose(np.degrees(hi), [170, 120, 155, 270, 95, 185])
+
+
+def test_openrave_conventions():
+    """Box extents are half sizes; a cylinder's axis (OpenRAVE's local y, turned by its rotationaxis) is
+    ours' z; a body offset from another is placed in its frame."""
+    obstacles = {s.name: s for s in paper_cell.obstacles()}
+    pedestal = obstacles["driller_base.body0"]  # extents 0.150 0.150 0.21 at (-0.0325, 0, -0.210001), z -0.006
+    assert pedestal.kind is ShapeKind.BOX
+    np.testing.assert_allclose(pedestal.size, [0.30, 0.30, 0.42])
+    np.testing.assert_allclose(pedestal.pose[:3, 3], [-0.0325, 0, -0.216001], atol=1e-12)
+    tool = {s.name: s for s in paper_cell.tool_shapes()}
+    bit = tool["drillbit"]  # radius 0.005, height 0.139, rotationaxis 1 0 0 90 turns y onto z
+    assert bit.kind is ShapeKind.CYLINDER and bit.size == (0.005, 0.139)
+    np.testing.assert_allclose(bit.pose[:3, 2], [0, 0, 1], atol=1e-12)
+    np.testing.assert_allclose(bit.pose[:3, 3], [0, 0.12, 0.01 + 0.08105], atol=1e-12)
+    wire = tool["wire"]  # rotationaxis 0 0 1 90: its axis runs along −x of the drill
+    np.testing.assert_allclose(np.abs(wire.pose[:3, 2]), [1, 0, 0], atol=1e-12)
+    camera = tool["camera_0"]  # offset (-0.0735, 0, 0.062) from the coupling, turned −90° about z
+    np.testing.assert_allclose(camera.pose[:3, 3], [-0.0735, 0, 0.062 - 0.026], atol=1e-12)
+    jig = obstacles["jig.jig_base"]
+    assert jig.kind is ShapeKind.MESH and jig.exact and jig.scale == (0.001,) * 3
+
+
+def test_tcp_is_the_drill_tip_along_the_flange_axis():
+    """TCP (0, 0.12, 0.16155) m in the J6 frame: the drill coupling's offset plus the drill bit's frame
+    plus the manipulator's 0.0705; its x axis (our approach axis) is the flange's z."""
+    T = paper_cell.tcp_pose()
+    np.testing.assert_allclose(T[:3, 3], [0, 0.12, 0.16155], atol=1e-12)
+    np.testing.assert_allclose(T[:3, 0], [0, 0, 1], atol=1e-12)
+    np.testing.assert_allclose(T[:3, :3].T @ T[:3, :3], np.eye(3), atol=1e-12)
+    assert np.linalg.det(T[:3, :3]) == pytest.approx(1.0)
+
+
+def test_reference_angle_makes_angle_zero_openrave_s():
+    """At the reference angle our tool frame for a ray along +x equals OpenRAVE's angle-0 frame (the
+    shortest rotation of z onto the ray), here −π/2; another direction gives another angle."""
+    tcp = paper_cell.tcp_pose()
+    assert paper_cell.reference_angle([1, 0, 0], tcp) == pytest.approx(-np.pi / 2)
+    assert paper_cell.reference_angle([0, 1, 0], tcp) != pytest.approx(-np.pi / 2)
+
+
+def test_the_shipped_cell_is_a_fresh_conversion():
+    """data/cells/airbus_vs060.yaml is what tools/convert_paper_cell.py writes now."""
+    spec = importlib.util.spec_from_file_location("convert", project_root() / "tools" / "convert_paper_cell.py")
+    convert = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(convert)
+    assert (data_dir() / "cells" / "airbus_vs060.yaml").read_text(encoding="utf-8") == convert.render()
+
+
+def test_the_cell_loads_with_the_paper_s_limits_home_and_scene():
+    """The default cell: the paper's home and narrowed limits, no floor, the jig exact, contact margin 0."""
+    cell = load_cell("airbus_vs060")
+    r = cell.robot
+    np.testing.assert_allclose(np.degrees(r.upper[4:]), [95, 185])
+    np.testing.assert_allclose(r.home, np.radians([0, -20, 130, 0, 70, 0]))
+    names = [s.name for s in cell.obstacles]
+    assert "floor" not in names and "jig.jig_base" in names and "panel.main_body" in names
+    assert sum(n.startswith("panel.head") for n in names) == 20
+    assert r.contact_margin == 0.0 and cell.standoff == 0.01 and cell.clearance == 0.0
+    assert not r.within_limits(np.radians([[0, -20, 130, 0, 100, 0]]))[0]
