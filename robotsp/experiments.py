@@ -17,6 +17,8 @@ import numpy as np
 import pandas as pd
 from tqdm.auto import tqdm
 
+from . import paper
+from .cell import Cell, default_cell
 from .errors import InputError
 from .execution import execute
 from .gtsp import LKH_EFFORT
@@ -25,9 +27,8 @@ from .metrics import METRICS
 from .paper import DIVISORS, SIZES, step_label
 from .problem import Problem, make_problem
 from .results import frame, gap
-from .robot import Robot, load_robot
+from .robot import Robot
 from .robots import DEFAULT_ROBOT, ROBOTS
-from .scene import default_scene
 from .solution import Solution
 from .tasks import Tasks, airbus_panel
 from .tsp import TSP_SOLVERS, solve_tsp
@@ -128,25 +129,35 @@ def _panel() -> Tasks:
 
 
 @cache
-def _robot(name: str) -> Robot:
-    """A registered robot in the panel's scene, loaded once per process with the solvers' modules and
+def _cell(name: str) -> Cell:
+    """The paper's cell with a registered robot (the paper's own arm and drill for the default robot; another
+    arm with its own tool in the same scene), loaded once per process with the solvers' modules and
     compiled kernels, so that no case's CPU time includes loading them."""
     for module in ("elkai", "ompl.base", "ompl.geometric", "pyscipopt", "pyvrp", "toppra"):
         importlib.import_module(module)
     solve_tsp(np.random.default_rng(0).random((20, 3)))  # loads Step 1's compiled kernels
-    return load_robot(name, default_scene(_panel()))
+    return default_cell(None if name == DEFAULT_ROBOT else name)
+
+
+def _robot(name: str) -> Robot:
+    return _cell(name).robot
 
 
 def subset(tasks: Tasks, n: int, seed: int = 0) -> Tasks:
-    """The paper's random subset: n targets drawn with ``seed`` (all of them when n is the whole set)."""
-    return tasks if n == len(tasks) else tasks.sample(n, seed=seed)
+    """The paper's subset of n holes (the authors' own draw, ``robotsp.paper.subset``) for the panel's
+    245 holes and a size of the paper's; otherwise n targets drawn with ``seed``."""
+    if n == len(tasks) and n not in paper.SIZES:
+        return tasks
+    if len(tasks) == paper.SIZES[-1] and n in paper.SIZES:
+        return tasks.subset(paper.subset(n))
+    return tasks.sample(n, seed=seed)
 
 
 @lru_cache(maxsize=8)
 def _problem(n: int, seed: int, step: float, robot: str) -> Problem:
-    """Every valid configuration of the seeded n-hole subset at ``step`` (metric max_joint_diff); holes
-    with none at this step are left out and reported (see ``_failure_note``)."""
-    return make_problem(subset(_panel(), n, seed), _robot(robot), step_size=step, skip_unreachable=True)
+    """Every valid configuration of the n-hole subset at ``step`` in the robot's cell (its standoff; metric
+    max_joint_diff); holes with none at this step are left out and reported (see ``_failure_note``)."""
+    return make_problem(subset(_panel(), n, seed), _cell(robot), step_size=step, skip_unreachable=True)
 
 
 def _setup(

@@ -17,7 +17,8 @@ def test_frames_have_the_contract_columns_and_one_row_per_size_and_variant():
         paper.metrics: (["n", "metric", "cpu_time", "execution_time"], 6 * 3),
         paper.configurations: (["n", "step_label", "step", "num_configurations"], 6 * 6),
         paper.discretization: (
-            ["n", "step_label", "step", "num_configurations", "cpu_time", "execution_time"], 6 * 6
+            ["n", "step_label", "step", "num_configurations", "cpu_time", "execution_time"],
+            6 * 6,
         ),
         paper.comparison: (["n", "method", "cpu_time", "cspace_cost", "execution_time"], 6 * 5),
     }

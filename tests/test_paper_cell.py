@@ -34,7 +34,8 @@ def test_dae_chain_equals_the_urdf_at_random_configurations():
     rng = np.random.default_rng(3)
     for q in rng.uniform(-np.pi, np.pi, (20, 6)):
         pin.framesForwardKinematics(model, data, q)
-        np.testing.assert_allclose(paper_cell.dae_forward_kinematics(q), data.oMf[flange].homogeneous, atol=1e-9)
+        expect = data.oMf[flange].homogeneous
+        np.testing.assert_allclose(paper_cell.dae_forward_kinematics(q), expect, atol=1e-9)
 
 
 def test_dae_chain_differs_where_a_joint_is_offset():
@@ -57,7 +58,7 @@ def test_openrave_conventions():
     """Box extents are half sizes; a cylinder's axis (OpenRAVE's local y, turned by its rotationaxis) is
     ours' z; a body offset from another is placed in its frame."""
     obstacles = {s.name: s for s in paper_cell.obstacles()}
-    pedestal = obstacles["driller_base.body0"]  # extents 0.150 0.150 0.21 at (-0.0325, 0, -0.210001), z -0.006
+    pedestal = obstacles["driller_base.body0"]  # extents .15 .15 .21 at (-.0325, 0, -.210001), body z -.006
     assert pedestal.kind is ShapeKind.BOX
     np.testing.assert_allclose(pedestal.size, [0.30, 0.30, 0.42])
     np.testing.assert_allclose(pedestal.pose[:3, 3], [-0.0325, 0, -0.216001], atol=1e-12)
@@ -94,7 +95,8 @@ def test_reference_angle_makes_angle_zero_openrave_s():
 
 def test_the_shipped_cell_is_a_fresh_conversion():
     """data/cells/airbus_vs060.yaml is what tools/convert_paper_cell.py writes now."""
-    spec = importlib.util.spec_from_file_location("convert", project_root() / "tools" / "convert_paper_cell.py")
+    path = project_root() / "tools" / "convert_paper_cell.py"
+    spec = importlib.util.spec_from_file_location("convert", path)
     convert = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(convert)
     assert (data_dir() / "cells" / "airbus_vs060.yaml").read_text(encoding="utf-8") == convert.render()
