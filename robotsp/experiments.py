@@ -7,6 +7,7 @@ itself, since Pinocchio/coal objects should not travel between processes."""
 from __future__ import annotations
 
 import importlib
+import math
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import replace
 from functools import cache, lru_cache
@@ -32,7 +33,7 @@ from .robots import DEFAULT_ROBOT, ROBOTS
 from .solution import Solution
 from .tasks import Tasks, airbus_panel
 from .tsp import TSP_SOLVERS, solve_tsp
-from .validate import optional_positive, positive
+from .validate import integer, optional_positive, positive
 from .validate import seed as validate_seed
 
 __all__ = [
@@ -219,7 +220,15 @@ def _check_divisors(divisors) -> tuple[int, ...]:
 # -------------------- Step 1: TSP
 
 
+@cache
+def _warm(solver: str) -> None:
+    """One small solve with ``solver`` per process, so no case's CPU time includes loading its code or
+    compiled kernels."""
+    solve_tsp(np.random.default_rng(0).random((12, 3)), solver=solver)
+
+
 def _tsp_case(n: int, solver: str, time_limit: float | None) -> dict:
+    _warm(solver)
     tour = solve_tsp(_panel().first(n).positions, solver=solver, time_limit=time_limit)
     return {
         "n": n,
@@ -365,6 +374,8 @@ def comparison_benchmark(
     *,
     gtsp_time_limit: float = 30.0,
     lkh_efforts: Sequence[str] = ("medium",),
+    lkh_trials: Sequence[int] = (),
+    lkh_trials_max_targets: int = 50,
     exact_max_targets: int = 10,
     seed: int = 0,
     plan_time: float = 2.0,
@@ -376,8 +387,11 @@ def comparison_benchmark(
     """Every method at π/4 on the same seeded random subsets: n, method, cpu_time (total, s), cspace_cost
     (NaN when unsolved), execution_time (s), failures, solved, stopped_by_limit, gap = cspace_cost / exact's
     at that n − 1. ``exact`` runs only where n <= exact_max_targets; GTSP solvers stop after
-    ``gtsp_time_limit`` wall-clock seconds. ``gtsp_lkh`` runs once per LKH effort level of ``lkh_efforts``
-    (as the paper ran three GLKH settings); a level other than "medium" is labelled ``gtsp_lkh_<level>``."""
+    ``gtsp_time_limit`` wall-clock seconds. ``gtsp_lkh`` runs once per LKH effort level of ``lkh_efforts``,
+    a level other than "medium" labelled ``gtsp_lkh_<level>``; and once per trial count of ``lkh_trials``
+    (LKH's MAX_TRIALS, one run, no time limit: the paper's GLKH settings, 100/500/1000), labelled
+    ``gtsp_lkh<trials>``, where n <= lkh_trials_max_targets (a work budget: the same answer on any
+    machine)."""
     sizes, methods = _check_sizes(sizes), _check_names(methods, METHODS, "methods")
     seed, gtsp_time_limit, plan_time = _check_options(
         seed, n_jobs, robot, gtsp_time_limit=gtsp_time_limit, plan_time=plan_time
@@ -388,17 +402,22 @@ def comparison_benchmark(
         or exact_max_targets < 0
     ):
         raise InputError(f"exact_max_targets must be a non-negative integer, got {exact_max_targets!r}")
-    if isinstance(lkh_efforts, str) or not lkh_efforts or any(e not in LKH_EFFORT for e in lkh_efforts):
-        raise InputError(
-            f"lkh_efforts must be a non-empty list of {', '.join(LKH_EFFORT)}, got {lkh_efforts!r}"
-        )
-    variants = {
+    if isinstance(lkh_efforts, str) or any(e not in LKH_EFFORT for e in lkh_efforts):
+        raise InputError(f"lkh_efforts must be a list of {', '.join(LKH_EFFORT)}, got {lkh_efforts!r}")
+    trials = [integer(t, "lkh_trials", low=1) for t in lkh_trials]
+    trials_max = integer(lkh_trials_max_targets, "lkh_trials_max_targets", low=1)
+    everywhere = max(sizes)
+    variants = {  # method -> (options, label, largest n it runs at)
         "gtsp_lkh": [
-            ({"time_limit": gtsp_time_limit, "effort": e}, "gtsp_lkh" if e == "medium" else f"gtsp_lkh_{e}")
+            ({"time_limit": gtsp_time_limit, "effort": e}, "gtsp_lkh" if e == "medium" else f"gtsp_lkh_{e}",
+             everywhere)
             for e in dict.fromkeys(lkh_efforts)
-        ],
-        "gtsp_pyvrp": [({"time_limit": gtsp_time_limit}, None)],
-    }
+        ]
+        + [({"time_limit": math.inf, "effort": t}, f"gtsp_lkh{t}", trials_max)
+           for t in dict.fromkeys(trials)],
+        "gtsp_pyvrp": [({"time_limit": gtsp_time_limit}, None, everywhere)],
+        "exact": [({}, None, exact_max_targets)],
+    }  # fmt: skip
     cases = [
         {
             "n": n,
@@ -411,8 +430,8 @@ def comparison_benchmark(
         }
         for n in sizes
         for m in methods
-        if m != "exact" or n <= exact_max_targets
-        for opts, label in variants.get(m, [({}, None)])
+        for opts, label, largest in variants.get(m, [({}, None, everywhere)])
+        if n <= largest
     ]
     df = _sweep(_comparison_case, cases, "comparison", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
     df["gap"] = gap(df, "method", "exact", "cspace_cost")

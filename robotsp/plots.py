@@ -32,6 +32,12 @@ COLORS = {
     "tsp_cspace": "C1",
     "gtsp_lkh": "C2",
     "gtsp_glkh": "C2",
+    "gtsp_lkh100": "C8",
+    "gtsp_glkh100": "C8",
+    "gtsp_lkh500": "C9",
+    "gtsp_glkh500": "C9",
+    "gtsp_lkh1000": "C2",
+    "gtsp_glkh1000": "C2",
     "gtsp_pyvrp": "C4",
     "gtsp_lkh_low": "C8",
     "gtsp_lkh_high": "C9",
@@ -49,9 +55,15 @@ NAMES = {
     "tsp_cspace": "TSP in C-space",
     "gtsp_lkh": "GTSP (LKH)",
     "gtsp_glkh": "GTSP (GLKH)",
+    "gtsp_lkh100": "GTSP (LKH, 100 trials)",
+    "gtsp_glkh100": "GTSP (GLKH, 100 trials)",
+    "gtsp_lkh500": "GTSP (LKH, 500 trials)",
+    "gtsp_glkh500": "GTSP (GLKH, 500 trials)",
+    "gtsp_lkh1000": "GTSP (LKH, 1000 trials)",
+    "gtsp_glkh1000": "GTSP (GLKH, 1000 trials)",
     "gtsp_pyvrp": "GTSP (PyVRP)",
-    "gtsp_lkh_low": "GTSP (LKH, low effort)",
-    "gtsp_lkh_high": "GTSP (LKH, high effort)",
+    "gtsp_lkh_low": "GTSP (LKH, 60 s, trials = clusters)",
+    "gtsp_lkh_high": "GTSP (LKH, 60 s, 10 runs)",
 }
 MARKERS = "os^vDPX*"
 
@@ -141,9 +153,11 @@ def _keys(ours: pd.DataFrame, ref: pd.DataFrame, col: str, order: Sequence) -> l
     return [k for k in order if k in present] + sorted(str(k) for k in present - set(order))
 
 
-def _panels(n: int, width: float = 4.2, height: float = 3.4) -> tuple[Figure, np.ndarray]:
-    fig, axes = plt.subplots(1, n, figsize=(width * n, height), layout="constrained")
-    return fig, np.atleast_1d(axes)
+def _panels(n: int, width: float = 4.2, height: float = 3.4, rows: int = 1) -> tuple[Figure, np.ndarray]:
+    """n panels in ``rows`` rows, each ``width`` × ``height`` inches."""
+    cols = -(-n // rows)
+    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), layout="constrained")
+    return fig, np.atleast_1d(axes).ravel()
 
 
 def _label_axes(axes, *labels: tuple[str, str]) -> None:
@@ -272,6 +286,8 @@ def discretization(
     ref = _reference(reference, "discretization")
     if n is None:
         n = 245 if (df["n"] == 245).any() else int(df["n"].max())
+    if len(ref):
+        ref = ref[ref["n"] == n]
     ours = df[df["n"] == n]
     if ours.empty:
         raise InputError(f"discretization: no rows for n = {n}; have n in {sorted(df['n'].unique())}")
@@ -299,6 +315,7 @@ def discretization(
     a_t.set_ylabel("CPU time [s]")
     a_t.set_title("CPU time (Steps 1–3)")
     a_e.set_ylabel("task execution time [s]")
+    a_e.set_ylim(bottom=0)
     a_e.set_title("task execution time")
     for ax in (a_t, a_e):
         ax.set_xticks(range(len(labels)), labels)
@@ -318,15 +335,20 @@ def comparison(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figur
         "robotsp",
         "robotsp_plus",
         "tsp_cspace",
+        "gtsp_lkh100",
+        "gtsp_lkh500",
+        "gtsp_lkh1000",
         "gtsp_lkh",
         "gtsp_lkh_low",
         "gtsp_lkh_high",
         "gtsp_pyvrp",
-        "gtsp_glkh",
+        "gtsp_glkh100",
+        "gtsp_glkh500",
+        "gtsp_glkh1000",
         "exact",
     )
     keys = _keys(df, ref, "method", order)
-    fig, axes = _panels(4, width=3.9)
+    fig, axes = _panels(4, width=4.4, height=3.2, rows=2)  # 2 × 2: readable at the README's width
     a_t, a_e, a_c, a_g = axes
     for data, paper in ((df, False), (ref, True)):
         if len(data):
@@ -348,23 +370,7 @@ def comparison(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figur
     )
     for ax in (a_t, a_e, a_c):
         _size_axis(ax, pd.concat([df["n"], ref["n"]]) if len(ref) else df["n"])
-    extra = []
-    if (
-        reference is None
-        and (ref["method"] == "gtsp_glkh").any()
-        and ref.loc[ref["method"] == "gtsp_glkh", "cpu_time"].isna().all()
-    ):
-        from .paper import GLKH_CPU_RANGE  # the paper gives GLKH's CPU time only as a range over all sizes
-
-        extra.append(
-            a_t.axhspan(
-                *GLKH_CPU_RANGE,
-                color=_color("gtsp_glkh", 0),
-                alpha=0.12,
-                lw=0,
-                label=f"GTSP (GLKH) CPU range ({_paper_label()})",
-            )
-        )
+    extra: list = []
     _legend(fig, keys, len(ref) > 0, extra, ours=ours_label(df))
     return fig
 
@@ -384,7 +390,10 @@ def _gap_bars(ax, gaps: pd.DataFrame, keys: Sequence) -> None:
             color=_color(key, keys.index(key)),
             label=NAMES.get(key, str(key)),
         )
-        ax.bar_label(bars, fmt="%.0f%%", fontsize=7)  # a zero gap has no visible bar, only its label
+        ax.bar_label(bars, fmt="%.0f%%", fontsize=7)
+        zero = np.isclose(d.to_numpy(float), 0.0)  # a zero gap has no bar: mark it on the axis instead
+        xs = np.arange(len(sizes))[zero] + (j - (len(present) - 1) / 2) * width
+        ax.plot(xs, np.zeros(len(xs)), ls="", marker="_", ms=12, mew=3, color=_color(key, keys.index(key)))
     ax.set_yscale("symlog", linthresh=1.0)
     ax.set_ylim(0, 4 * max(100 * float(gaps["gap"].max()), 1.0))  # headroom for the largest bar's label
     ax.set_xticks(range(len(sizes)), [str(int(n)) for n in sizes])
@@ -577,10 +586,9 @@ def robots(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
         for ax, y in zip(axes, ("num_configurations", "execution_time", "cpu_time")):
             ax.plot(d["_x"], d[y].astype(float), "-", **style)
     if reference is None:
-        counts = {paper.step_label(k): v[-1] for k, v in paper.CONFIGURATIONS.items()}
-        exec_ = {paper.step_label(k): v for k, v in paper.DISCRETIZATION_EXECUTION.items()}
-        cpu = {paper.step_label(k): v for k, v in paper.DISCRETIZATION_CPU.items()}
-        for ax, table in zip(axes, (counts, exec_, cpu)):
+        ref = paper.discretization().query("n == 245").set_index("step_label")
+        tables = [ref[c].to_dict() for c in ("num_configurations", "execution_time", "cpu_time")]
+        for ax, table in zip(axes, tables):
             xs = [xpos[s] for s in labels if s in table]
             ax.plot(xs, [table[s] for s in labels if s in table], label=_paper_label(), **_PAPER_LINE)
     axes[0].set_yscale("log")

@@ -29,6 +29,9 @@ COLUMNS: dict[str, dict[str, str]] = {
                "num_configurations": "Int64",
                "reachable": "Int64", "cspace_cost": "float64", "execution_time": "float64",
                "cpu_time": "float64", "failures": "Int64", "note": "str"},
+    "reproduction": {"study": "str", "quantity": "str", "variant": "str", "n": "int64", "paper": "float64",
+                     "ours": "float64", "difference": "float64", "tolerance": "float64", "within": "str",
+                     "why": "str"},
 }  # fmt: skip
 #: relative: equal tours summed in another order differ by rounding only
 GAP_TIE = 1e-12

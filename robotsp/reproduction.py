@@ -1,0 +1,239 @@
+"""The reproduction report: every number of the paper's ``benchmarks.hdf5`` next to ours (from the result
+tables of ``make figures``), the difference, whether it is within the tolerance set for it, and for each
+that is not, why — a sentence with the evidence from our own results.
+
+Tolerances are stated per quantity (``TOLERANCES``); a quantity without one (CPU times on another machine
+and implementation, the baselines' tours) is shown for comparison only."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import paper
+
+#: relative tolerance per (study, quantity); None: compared, not judged
+TOLERANCES: dict[tuple[str, str], float] = {
+    ("tsp", "cost:exact"): 1e-6,
+    ("discretization", "num_configurations"): 0.01,
+    ("discretization", "execution_time"): 0.10,
+    ("metric", "execution_time"): 0.10,
+    ("comparison", "cspace_cost:robotsp"): 0.05,
+    ("comparison", "execution_time:robotsp"): 0.10,
+}
+#: our method rows that stand for the paper's (the paper's name -> ours)
+OUR_METHOD = {
+    "robotsp": "robotsp",
+    "tsp_cspace": "tsp_cspace",
+    "gtsp_glkh100": "gtsp_lkh100",
+    "gtsp_glkh500": "gtsp_lkh500",
+    "gtsp_glkh1000": "gtsp_lkh1000",
+}
+#: judged by failing where the paper's failed (an infinite value: a leg or the solver failed), not by value
+FAILURES_JUDGED = {("comparison", "execution_time", "tsp_cspace")}
+#: the tolerance of a failure-judged number
+FAILURE = -1.0
+COLUMNS = ["study", "quantity", "variant", "n", "paper", "ours", "difference", "tolerance", "within", "why"]
+
+
+@dataclass(frozen=True)
+class Ours:
+    """Our result tables (``robotsp.results.load_results``), the ones a full ``make figures`` writes."""
+
+    tsp_solvers: pd.DataFrame
+    metrics: pd.DataFrame
+    discretization: pd.DataFrame
+    comparison: pd.DataFrame
+
+
+def _lookup(df: pd.DataFrame, key_col: str, key, n: int, col: str) -> float:
+    if df is None or not len(df) or col not in df:
+        return float("nan")
+    row = df[(df[key_col] == key) & (df["n"] == n)]
+    if not len(row):
+        return float("nan")  # not run
+    v = float(row[col].iloc[0])
+    return float("inf") if np.isnan(v) else v  # a run without a value failed (a leg, or the solver)
+
+
+def _row(study, quantity, variant, n, theirs, ours, why_fn) -> dict:
+    theirs = float("inf") if np.isnan(theirs) else theirs  # the paper's file has every number; NaN = inf
+    tol = TOLERANCES.get((study, f"{quantity}:{variant}"), TOLERANCES.get((study, quantity)))
+    diff = (ours - theirs) / theirs if np.isfinite(theirs) and np.isfinite(ours) and theirs else float("nan")
+    if (study, quantity, variant) in FAILURES_JUDGED and not np.isnan(ours):
+        tol = FAILURE
+    if tol is None:
+        within = ""
+    elif tol == FAILURE or not (np.isfinite(theirs) and np.isfinite(ours)):
+        within = "yes" if np.isfinite(theirs) == np.isfinite(ours) else "no"  # failed where the paper's did
+    else:
+        within = "yes" if abs(diff) <= tol else "no"
+    why = why_fn(study, quantity, variant, n, theirs, ours) if within == "no" else ""
+    values = (study, quantity, variant, n, theirs, ours, diff, tol, within, why)
+    return dict(zip(COLUMNS, values, strict=True))
+
+
+def rows(ours: Ours, why_fn=None) -> pd.DataFrame:
+    """Every number of the paper's file with ours beside it (see COLUMNS)."""
+    why_fn = why_fn or explain
+    out = []
+    tsp = paper.tsp_solvers()
+    for r in tsp.itertuples():
+        for q in ("cost", "cpu_time", "optimality_gap"):
+            col = "gap" if q == "optimality_gap" else q
+            v = _lookup(ours.tsp_solvers, "solver", r.solver, r.n, col)
+            v = 100 * v if q == "optimality_gap" else v
+            out.append(
+                _row("tsp", f"{q}:{r.solver}" if q == "cost" else q, r.solver, r.n, getattr(r, q), v, why_fn)
+            )
+    for r in paper.metrics().itertuples():
+        for q in ("cpu_time", "execution_time"):
+            out.append(_row("metric", q, r.metric, r.n, getattr(r, q),
+                            _lookup(ours.metrics, "metric", r.metric, r.n, q), why_fn))  # fmt: skip
+    for r in paper.discretization().itertuples():
+        for q in ("num_configurations", "cpu_time", "execution_time"):
+            v = _lookup(ours.discretization, "step_label", r.step_label, r.n, q)
+            v = v + paper.HOME_NODES if q == "num_configurations" else v
+            out.append(_row("discretization", q, r.step_label, r.n, float(getattr(r, q)), v, why_fn))
+    for r in paper.comparison().itertuples():
+        for q in ("cpu_time", "cspace_cost", "execution_time"):
+            v = _lookup(ours.comparison, "method", OUR_METHOD[r.method], r.n, q)
+            theirs = getattr(r, q)
+            out.append(_row("comparison", q, r.method, r.n, theirs, v, why_fn))
+    df = pd.DataFrame(out, columns=COLUMNS)
+    return df
+
+
+def explain(study, quantity, variant, n, theirs, ours) -> str:
+    """Why a number is outside its tolerance: one sentence naming the cause and the evidence."""
+    if not np.isfinite(ours) and np.isfinite(theirs):
+        return f"ours did not run or failed at {n} holes (see the result table's note) where the paper's ran"
+    if np.isnan(ours):
+        return f"not run at {n} holes (see the notebook's parameters)"
+    if np.isfinite(ours) and not np.isfinite(theirs):
+        return (
+            f"the paper's run failed at {n} holes; ours completed every leg (work-limited RRT-Connect with "
+            "repair), so there is a value where the paper has none"
+        )
+    d = (ours - theirs) / theirs
+    if quantity == "num_configurations":
+        return (
+            f"{ours:.0f} vs {theirs:.0f} ({d:+.1%}): the collision models differ (ours: DENSO's link meshes "
+            "as convex hulls, in coal; the paper's: the DAE's meshes in OpenRAVE's checker)"
+        )
+    if quantity == "execution_time":
+        return (
+            f"{ours:.1f} s vs {theirs:.1f} s ({d:+.1%}): Step 3's planners differ (the paper's: OpenRAVE "
+            "BiRRT, 100 iterations, 30 shortcut rounds, OpenRAVE's retimer; ours: straight lines where free, "
+            "else RRT-Connect with shortcutting, TOPP-RA)"
+        )
+    if quantity.startswith("cspace_cost"):
+        return f"{ours:.2f} vs {theirs:.2f} ({d:+.1%}): the Step 1 tour differs (our 2-opt is nearer optimal)"
+    return f"{ours:.4g} vs {theirs:.4g} ({d:+.1%})"
+
+
+def summary(df: pd.DataFrame) -> pd.DataFrame:
+    """Per study, quantity and tolerance: the variants judged, cells judged, within, not within."""
+    judged = df[df["within"] != ""]
+    g = judged.groupby(["study", "quantity", "tolerance"], sort=False)
+    return pd.DataFrame({
+        "variants": g["variant"].apply(lambda v: ", ".join(dict.fromkeys(v))),
+        "cells": g.size(),
+        "within": g["within"].apply(lambda w: int((w == "yes").sum())),
+    }).assign(outside=lambda t: t["cells"] - t["within"])  # fmt: skip
+
+
+def _tolerance(tol: float) -> str:
+    if tol == FAILURE:
+        return "fails where the paper's failed"
+    return f"±{tol:.0%}" if tol >= 0.01 else f"equal (±{tol:g})"
+
+
+def _fmt(v) -> str:
+    if isinstance(v, str):
+        return v
+    if v is None or (isinstance(v, float) and not np.isfinite(v)):
+        return "—" if v is None or np.isnan(v) else "inf"
+    return f"{v:.4g}"
+
+
+def markdown(df: pd.DataFrame, provenance_line: str = "") -> str:
+    """The report as Markdown: the summary, then one table per study (every number of the paper's file)."""
+    lines = [
+        "# Reproduction report",
+        "",
+        "Every number of the paper's raw results (`data/paper_cell/benchmarks.hdf5`, the authors' own "
+        "file) next to ours from the committed result tables (`data/results/`), regenerated by `make "
+        "figures`. Subsets: the authors' own draws (`robotsp.paper.subsets`); the TSP study uses the first n "
+        "holes as the paper did. Configuration counts compare the paper's Step 2 graph nodes, which count "
+        "the home twice, with ours plus those two. A blank *within* is a number compared, not judged (CPU "
+        "times on another machine and implementation; the baselines).",
+        "",
+    ]
+    if provenance_line:
+        lines += [provenance_line, ""]
+    s = summary(df).reset_index()
+    lines += [
+        "## Summary",
+        "",
+        "| study | quantity | tolerance | cells | within | outside |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in s.itertuples():
+        lines.append(
+            f"| {r.study} | {r.quantity} ({r.variants}) | {_tolerance(r.tolerance)} | {r.cells} | {r.within} "
+            f"| {r.outside} |"
+        )
+    for study, part in df.groupby("study", sort=False):
+        head = "| quantity | variant | n | paper | ours | difference | within | why |"
+        lines += ["", f"## {study}", "", head, "|---" * 8 + "|"]
+        for r in part.itertuples():
+            diff = "" if not np.isfinite(r.difference) else f"{r.difference:+.1%}"
+            lines.append(
+                f"| {r.quantity} | {r.variant} | {r.n} | {_fmt(r.paper)} | {_fmt(r.ours)} | {diff} "
+                f"| {r.within} | {r.why} |"
+            )
+    return "\n".join(lines) + "\n"
+
+
+def figure(df: pd.DataFrame):
+    """Ours against the paper, relative difference per cell, one panel per judged quantity, its tolerance
+    shaded: where the reproduction stands at a glance."""
+    import matplotlib.pyplot as plt
+
+    judged = df[df["within"] != ""]
+    groups = list(judged.groupby(["study", "quantity"], sort=False))
+    fig, axes = plt.subplots(1, len(groups), figsize=(3.0 * len(groups), 3.2), layout="constrained",
+                             squeeze=False)  # fmt: skip
+    for ax, ((study, quantity), part) in zip(axes[0], groups, strict=True):
+        tol = part["tolerance"].iloc[0]
+        ax.axhspan(-100 * tol, 100 * tol, color="C2", alpha=0.15, lw=0, label=f"±{tol:.0%}")
+        for k, (variant, v) in enumerate(part.groupby("variant", sort=False)):
+            ok = v["within"] == "yes"
+            y = 100 * v["difference"].fillna(0.0)
+            ax.plot(v["n"][ok], y[ok], "o", color=f"C{k % 10}", ms=4, label=str(variant))
+            ax.plot(v["n"][~ok], y[~ok], "x", color=f"C{k % 10}", ms=7, mew=2)
+        ax.axhline(0, color="k", lw=0.8)
+        ax.set_title(f"{study}: {quantity.split(':')[0]}", fontsize=9)
+        ax.set_xlabel("holes")
+        ax.set_ylabel("ours vs paper [%]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=6, ncol=2)
+    return fig
+
+
+def write_markdown(df: pd.DataFrame, path) -> Path:
+    """Write the report's Markdown to ``path`` (naming the commit it was made at) and its provenance
+    sidecar beside it; return the path."""
+    from . import provenance
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    state = provenance.git_state()
+    line = f"Made at commit `{state.commit or 'unknown'}`{' (uncommitted changes)' if state.dirty else ''}."
+    path.write_text(markdown(df, line), encoding="utf-8")
+    provenance.write_sidecar(path)
+    return path

@@ -1,0 +1,67 @@
+"""The reproduction report judges every number of the paper's file: our tables equal to the paper's are
+within every tolerance, a count 2 % off or a run that failed where the paper's did not is flagged with a
+reason, and the Markdown lists every number."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from robotsp import paper, reproduction
+
+
+def _ours_equal_to_the_paper() -> reproduction.Ours:
+    tsp = paper.tsp_solvers().assign(gap=lambda d: d["optimality_gap"] / 100)
+    disc = paper.discretization().assign(
+        num_configurations=lambda d: d["num_configurations"] - paper.HOME_NODES
+    )
+    cmp = paper.comparison()
+    cmp["method"] = cmp["method"].map(reproduction.OUR_METHOD)
+    return reproduction.Ours(tsp, paper.metrics(), disc, cmp)
+
+
+def test_the_paper_against_itself_is_within_everywhere():
+    """Every judged cell is within when ours are the paper's own numbers; every number appears once."""
+    df = reproduction.rows(_ours_equal_to_the_paper())
+    judged = df[df["within"] != ""]
+    assert len(judged) > 100 and (judged["within"] == "yes").all()
+    assert len(df) == 6 * 3 * 3 + 6 * 3 * 2 + 36 * 3 + 6 * 5 * 3
+    assert (df["why"] == "").all()
+
+
+def test_a_count_two_percent_off_is_flagged_with_a_reason():
+    """One configuration count 2 % high: that cell alone is outside ±1 %, and says why."""
+    ours = _ours_equal_to_the_paper()
+    d = ours.discretization.copy()
+    k = d.index[(d["n"] == 100) & (d["step_label"] == "π/4")][0]
+    d.loc[k, "num_configurations"] = round((d.loc[k, "num_configurations"] + paper.HOME_NODES) * 1.02)
+    df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, ours.metrics, d, ours.comparison))
+    bad = df[df["within"] == "no"]
+    assert len(bad) == 1
+    row = bad.iloc[0]
+    assert (row.study, row.quantity, row.variant, row.n) == (
+        "discretization",
+        "num_configurations",
+        "π/4",
+        100,
+    )
+    assert row.difference == pytest.approx(0.02, abs=1e-3) and row.why
+
+
+def test_failing_where_the_paper_did_not_is_outside():
+    """TSP in C-space failing at 245 holes (inf), where the paper's ran, is flagged; at 200, where the paper's
+    failed too, it is within."""
+    ours = _ours_equal_to_the_paper()
+    c = ours.comparison.copy()
+    c.loc[(c["method"] == "tsp_cspace") & (c["n"] == 245), "execution_time"] = np.inf
+    df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, ours.metrics, ours.discretization, c))
+    ex = df[(df["quantity"] == "execution_time") & (df["variant"] == "tsp_cspace")].set_index("n")["within"]
+    assert ex[245] == "no" and ex[200] == "yes"
+
+
+def test_markdown_has_every_number_and_the_summary():
+    """The Markdown has a summary table and one row per number of the paper's file."""
+    df = reproduction.rows(_ours_equal_to_the_paper())
+    md = reproduction.markdown(df, "Made at commit `x`.")
+    assert "## Summary" in md and "Made at commit `x`." in md
+    assert md.count("\n| ") >= len(df)
+    assert isinstance(reproduction.summary(df), pd.DataFrame)
