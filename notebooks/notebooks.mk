@@ -5,7 +5,8 @@
 # Included by the top-level Makefile, which defines PY, STAMP, QUICK and .DELETE_ON_ERROR.
 
 NB_DIR      := notebooks
-NB_NAMES    := 00_demo 01_tsp_solvers 02_metrics 03_discretization 04_comparison 05_illustrations 06_robots
+NB_NAMES    := 00_demo 01_tsp_solvers 02_metrics 03_discretization 04_comparison 05_illustrations 06_robots \
+               07_reproduction
 NB_TIMEOUT  ?= 1200
 NB_DEPS     := $(wildcard robotsp/*.py robotsp/*/*.py) $(STAMP)
 
@@ -46,6 +47,9 @@ $(NB_BUILD)/00_demo.ipynb: $(NB_DIR)/00_demo.ipynb $(wildcard $(NB_PARAMS)/00_de
 
 $(NB_BUILD)/0%.ipynb: $(NB_DIR)/0%.ipynb $(NB_DEPS)
 	$(call nb_run,0$*,-p results_dir $(NB_RESULTS) -p figures_dir $(NB_FIGURES))
+
+# the reproduction report reads the result tables the studies write
+$(NB_BUILD)/07_reproduction.ipynb: $(foreach n,01_tsp_solvers 02_metrics 03_discretization 04_comparison,$(NB_BUILD)/$(n).ipynb)
 
 # a notebook's parameter file, when it has one, is a prerequisite too
 $(foreach n,$(NB_NAMES),$(eval $(NB_BUILD)/$(n).ipynb: $(wildcard $(NB_PARAMS)/$(n).yaml)))

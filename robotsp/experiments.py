@@ -376,6 +376,7 @@ def comparison_benchmark(
     lkh_efforts: Sequence[str] = ("medium",),
     lkh_trials: Sequence[int] = (),
     lkh_trials_max_targets: int = 50,
+    plus_rounds: int | None = None,
     exact_max_targets: int = 10,
     seed: int = 0,
     plan_time: float = 2.0,
@@ -391,7 +392,7 @@ def comparison_benchmark(
     a level other than "medium" labelled ``gtsp_lkh_<level>``; and once per trial count of ``lkh_trials``
     (LKH's MAX_TRIALS, one run, no time limit: the paper's GLKH settings, 100/500/1000), labelled
     ``gtsp_lkh<trials>``, where n <= lkh_trials_max_targets (a work budget: the same answer on any
-    machine)."""
+    machine). ``plus_rounds``: RoboTSP+ stops after that many rounds, not at its CPU time limit."""
     sizes, methods = _check_sizes(sizes), _check_names(methods, METHODS, "methods")
     seed, gtsp_time_limit, plan_time = _check_options(
         seed, n_jobs, robot, gtsp_time_limit=gtsp_time_limit, plan_time=plan_time
@@ -406,6 +407,8 @@ def comparison_benchmark(
         raise InputError(f"lkh_efforts must be a list of {', '.join(LKH_EFFORT)}, got {lkh_efforts!r}")
     trials = [integer(t, "lkh_trials", low=1) for t in lkh_trials]
     trials_max = integer(lkh_trials_max_targets, "lkh_trials_max_targets", low=1)
+    if plus_rounds is not None:
+        plus_rounds = integer(plus_rounds, "plus_rounds", low=1)
     everywhere = max(sizes)
     variants = {  # method -> (options, label, largest n it runs at)
         "gtsp_lkh": [
@@ -417,6 +420,8 @@ def comparison_benchmark(
            for t in dict.fromkeys(trials)],
         "gtsp_pyvrp": [({"time_limit": gtsp_time_limit}, None, everywhere)],
         "exact": [({}, None, exact_max_targets)],
+        "robotsp_plus": [({} if plus_rounds is None else {"rounds": plus_rounds, "time_limit": None}, None,
+                          everywhere)],
     }  # fmt: skip
     cases = [
         {

@@ -65,3 +65,31 @@ def test_markdown_has_every_number_and_the_summary():
     assert "## Summary" in md and "Made at commit `x`." in md
     assert md.count("\n| ") >= len(df)
     assert isinstance(reproduction.summary(df), pd.DataFrame)
+
+
+def test_the_notebook_writes_the_report_from_result_tables(tmp_path):
+    """notebooks/07_reproduction reads the four studies' tables and writes reproduction.csv (every number),
+    reproduction.md with its sidecar, and the overview figure."""
+    import shutil
+
+    papermill = pytest.importorskip("papermill")
+    from robotsp.paths import project_root
+
+    root = project_root()
+    results, figures = tmp_path / "results", tmp_path / "figures"
+    results.mkdir()
+    for name in ("tsp_solvers", "metrics", "discretization", "comparison"):
+        shutil.copy(root / "data" / "results" / f"{name}.csv", results)
+    papermill.execute_notebook(
+        str(root / "notebooks" / "07_reproduction.ipynb"),
+        str(tmp_path / "out.ipynb"),
+        kernel_name="python3",
+        parameters={"results_dir": str(results), "figures_dir": str(figures)},
+        cwd=str(root),
+        progress_bar=False,
+    )
+    table = pd.read_csv(results / "reproduction.csv")
+    assert len(table) == len(reproduction.rows(_ours_equal_to_the_paper()))
+    md = (figures / "reproduction.md").read_text(encoding="utf-8")
+    assert md.startswith("# Reproduction report") and (figures / "reproduction.json").is_file()
+    assert (figures / "reproduction.png").stat().st_size > 1000
