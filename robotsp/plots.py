@@ -10,7 +10,6 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
@@ -286,8 +285,8 @@ def discretization(
     ref = _reference(reference, "discretization")
     if n is None:
         n = 245 if (df["n"] == 245).any() else int(df["n"].max())
-    if len(ref):
-        ref = ref[ref["n"] == n]
+    if len(ref):  # the paper's line at the same n where it has one, else its largest (labelled with its n)
+        ref = ref[ref["n"] == (n if (ref["n"] == n).any() else ref["n"].max())]
     ours = df[df["n"] == n]
     if ours.empty:
         raise InputError(f"discretization: no rows for n = {n}; have n in {sorted(df['n'].unique())}")
@@ -399,143 +398,6 @@ def _gap_bars(ax, gaps: pd.DataFrame, keys: Sequence) -> None:
     ax.set_xticks(range(len(sizes)), [str(int(n)) for n in sizes])
     ax.set_xlabel("number of holes (where exact ran)")
     ax.grid(True, axis="y", alpha=0.3)
-
-
-# ----------------------------------------------------------------------------------- Fig. 2 and Fig. 7
-def tour_table(problem, solution) -> pd.DataFrame:
-    """The task-space tour of a solution as a table: visit 0 and n+1 are home's tool position (target −1),
-    visits 1..n the targets' tool positions in visiting order."""
-    pos = {int(t): p for t, p in zip(problem.tasks.indices, problem.tasks.tool_positions)}
-    home = problem.home_tool_position
-    pts = [home] + [pos[int(t)] for t in solution.order] + [home]
-    targets = [-1] + [int(t) for t in solution.order] + [-1]
-    P = np.asarray(pts)
-    return pd.DataFrame(
-        {"visit": np.arange(len(P)), "target": targets, "x": P[:, 0], "y": P[:, 1], "z": P[:, 2]}
-    )
-
-
-def task_space_tour(tour: pd.DataFrame, holes: np.ndarray | None = None, *, cmap: str = "viridis") -> Figure:
-    """Fig. 2: the panel's holes in the y–z plane and the task-space tour from and back to home's tool
-    position, each leg coloured by visit order. ``holes`` (m×3) also draws holes not in the tour."""
-    _need(tour, ("visit", "target", "y", "z"), "task_space_tour")
-    t = tour.sort_values("visit")
-    yz = t[["y", "z"]].to_numpy(float)
-    if len(yz) < 2:
-        raise InputError("task_space_tour: the tour needs at least two points")
-    fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
-    if holes is not None:
-        H = np.asarray(holes, float)
-        ax.scatter(H[:, 1], H[:, 2], s=14, facecolors="none", edgecolors="0.6", lw=0.7, label="holes")
-    segs = np.stack([yz[:-1], yz[1:]], axis=1)
-    lc = LineCollection(segs, cmap=cmap, lw=1.6, label="tour")
-    lc.set_array(np.arange(len(segs), dtype=float))
-    ax.add_collection(lc)
-    is_target = t["target"].to_numpy() >= 0
-    ax.scatter(
-        yz[is_target, 0],
-        yz[is_target, 1],
-        c=np.flatnonzero(is_target),
-        cmap=cmap,
-        s=14,
-        zorder=3,
-        vmin=0,
-        vmax=len(segs),
-    )
-    home = yz[~is_target]
-    if len(home):
-        ax.scatter(
-            home[:1, 0],
-            home[:1, 1],
-            marker="*",
-            s=180,
-            c="tab:red",
-            edgecolors="k",
-            zorder=4,
-            label="home (tool position)",
-        )
-    cb = fig.colorbar(lc, ax=ax, pad=0.01)
-    cb.set_label("visit order")
-    ax.set_xlabel("y [m]")
-    ax.set_ylabel("z [m]")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.set_title(f"RoboTSP task-space tour ({int(is_target.sum())} holes)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
-    return fig
-
-
-def graph_table(problem, solution, rows: Sequence[int] | None = None) -> pd.DataFrame:
-    """The layered configuration graph of the solution's targets in visiting order: one row per node
-    (layer, target, node, free-DoF angle, IK branch, joint values q1..), ``chosen`` marks Step 2's pick."""
-    L = problem.layers
-    pos = {int(t): r for r, t in enumerate(L.targets)}
-    order = [pos[int(t)] for t in solution.order] if rows is None else list(rows)
-    frames = []
-    for k, r in enumerate(order):
-        lo, hi = L.offsets[r], L.offsets[r + 1]
-        Q = L.configs[lo:hi]
-        chosen = np.all(np.isclose(Q, solution.configurations[k]), axis=1)
-        d = {
-            "layer": k,
-            "target": int(L.targets[r]),
-            "node": np.arange(hi - lo),
-            "angle": L.angle[lo:hi],
-            "branch": L.branch[lo:hi],
-            "chosen": chosen,
-        }
-        d.update({f"q{j + 1}": Q[:, j] for j in range(Q.shape[1])})
-        frames.append(pd.DataFrame(d))
-    return pd.concat(frames, ignore_index=True)
-
-
-def configuration_graph(graph: pd.DataFrame) -> Figure:
-    """Fig. 7: the layered configuration graph home → layer of each target → home, every edge between
-    consecutive layers drawn faint and the Step 2 shortest path highlighted."""
-    _need(graph, ("layer", "node", "chosen"), "configuration_graph")
-    layers = sorted(graph["layer"].unique())
-    if not layers:
-        raise InputError("configuration_graph: the graph has no layer")
-    cols = [np.array([[0.0]])]  # home
-    chosen = [0]
-    for k in layers:
-        g = graph[graph["layer"] == k].sort_values("node")
-        m = len(g)
-        cols.append(np.arange(m, dtype=float)[:, None] - (m - 1) / 2)
-        c = np.flatnonzero(g["chosen"].to_numpy(bool))
-        if len(c) != 1:
-            raise InputError(
-                f"configuration_graph: layer {k} must have exactly one chosen node, has {len(c)}"
-            )
-        chosen.append(int(c[0]))
-    cols.append(np.array([[0.0]]))
-    chosen.append(0)
-    fig, ax = plt.subplots(figsize=(1.6 * len(cols) + 1.5, 4.6), layout="constrained")
-    faint = []
-    for i in range(len(cols) - 1):
-        ya, yb = cols[i][:, 0], cols[i + 1][:, 0]
-        A = np.column_stack([np.full(len(ya), i), ya])
-        B = np.column_stack([np.full(len(yb), i + 1), yb])
-        faint.append(np.stack(np.broadcast_arrays(A[:, None], B[None, :]), axis=2).reshape(-1, 2, 2))
-    ax.add_collection(LineCollection(np.concatenate(faint), colors="0.55", lw=0.4, alpha=0.35, label="edges"))
-    path = np.array([[i, cols[i][chosen[i], 0]] for i in range(len(cols))])
-    ax.plot(path[:, 0], path[:, 1], "-", color="tab:red", lw=2.4, zorder=3, label="Step 2 shortest path")
-    for i, col in enumerate(cols):
-        ax.scatter(np.full(len(col), i), col[:, 0], s=22, c="0.25", zorder=4)
-    ax.scatter(path[:, 0], path[:, 1], s=60, c="tab:red", edgecolors="k", zorder=5)
-    targets = [graph.loc[graph["layer"] == k, "target"].iloc[0] if "target" in graph else k for k in layers]
-    ticks = (
-        ["home"] + [f"hole {int(t)}\n({len(cols[j + 1])} conf.)" for j, t in enumerate(targets)] + ["home"]
-    )
-    ax.set_xticks(range(len(cols)), ticks)
-    ax.set_xlim(-0.5, len(cols) - 0.5)
-    ax.set_yticks([])
-    ax.set_ylabel("configurations (free-DoF angle × IK branch)")
-    ax.set_title("layered configuration graph and the Step 2 path")
-    for s in ("top", "right", "left"):
-        ax.spines[s].set_visible(False)
-    ax.legend(fontsize=8, loc="upper right")
-    return fig
 
 
 # ------------------------------------------------------------------------------------------------ files

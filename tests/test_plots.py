@@ -8,7 +8,7 @@ import pytest
 
 matplotlib.use("Agg")
 
-from robotsp import paper, plots
+from robotsp import illustrations, paper, plots
 from robotsp.errors import InputError
 
 SIZES = (5, 8)
@@ -172,18 +172,20 @@ def test_discretization_orders_steps_from_coarse_to_fine(disc_df):
 
 
 def test_comparison_has_four_panels_and_paper_glkh(comp_df):
-    """Fig. 6: CPU time (log), execution time, C-space cost and gap; our five methods; the paper's three
-    (GLKH's CPU time only as a shaded range); exact has no gap line."""
+    """Fig. 6: CPU time (log), execution time, C-space cost and gap in a 2 × 2 grid; our five methods; the
+    paper's five rows (RoboTSP, TSP in C-space, GLKH with 100, 500 and 1000 trials, each with its CPU time);
+    exact has no gap line."""
     fig = plots.comparison(comp_df)
     a_t, a_e, a_c, a_g = fig.axes[:4]
     assert a_t.get_yscale() == "log"
     assert {"RoboTSP", "TSP in C-space", "GTSP (LKH)", "GTSP (PyVRP)", "exact"} <= set(_labels(a_c))
-    assert len(_paper_lines(a_c)) == 3
+    assert len(_paper_lines(a_c)) == 5 and len(_paper_lines(a_t)) == 5
     bars = {c.get_label(): [b.get_height() for b in c] for c in a_g.containers}
     assert "exact" not in bars and a_g.get_yscale() == "symlog"
     ours = comp_df.query("method == 'robotsp' and gap == gap")["gap"]
     np.testing.assert_allclose(bars["RoboTSP"], 100 * ours)
-    assert a_t.patches  # GLKH's CPU range
+    width, height = fig.get_size_inches()
+    assert width < 10 and height > 5  # two rows: readable at the README's width
 
 
 def test_configuration_table_latex_is_booktabs_with_ours_and_paper():
@@ -218,7 +220,7 @@ def test_task_space_tour_draws_every_leg_home_to_home():
     tour = pd.DataFrame(
         {"visit": range(5), "target": [-1, 3, 1, 2, -1], "x": pts[:, 0], "y": pts[:, 1], "z": pts[:, 2]}
     )
-    fig = plots.task_space_tour(tour.iloc[::-1], holes=np.vstack([pts[1:4], [[0, 3, 3]]]))
+    fig = illustrations.task_space_tour(tour.iloc[::-1], holes=np.vstack([pts[1:4], [[0, 3, 3]]]))
     ax = fig.axes[0]
     lc = [c for c in ax.collections if c.get_label() == "tour"][0]
     segs = lc.get_segments()
@@ -238,7 +240,7 @@ def test_configuration_graph_draws_all_edges_and_the_chosen_path():
             for k, m in enumerate(sizes)
         ]
     )
-    fig = plots.configuration_graph(graph)
+    fig = illustrations.configuration_graph(graph)
     ax = fig.axes[0]
     faint = [c for c in ax.collections if c.get_label() == "edges"][0]
     assert len(faint.get_segments()) == 3 + 3 * 2 + 2 * 4 + 4
@@ -248,7 +250,7 @@ def test_configuration_graph_draws_all_edges_and_the_chosen_path():
     np.testing.assert_allclose(path.get_ydata(), [0, 0 - 1, 1 - 0.5, 2 - 1.5, 0])
     bad = graph.assign(chosen=False)
     with pytest.raises(InputError, match="exactly one chosen"):
-        plots.configuration_graph(bad)
+        illustrations.configuration_graph(bad)
 
 
 def test_tour_and_graph_tables_from_a_real_solution():
@@ -259,17 +261,17 @@ def test_tour_and_graph_tables_from_a_real_solution():
     tasks = robotsp.airbus_panel().first(4)
     problem = robotsp.make_problem(tasks, step_size=np.pi / 2)
     sol = robotsp.solve(tasks, problem=problem)
-    tour = plots.tour_table(problem, sol)
+    tour = illustrations.tour_table(problem, sol)
     assert tour["target"].tolist() == [-1, *sol.order.tolist(), -1]
     np.testing.assert_allclose(tour.iloc[0][["x", "y", "z"]].to_numpy(float), problem.home_tool_position)
-    graph = plots.graph_table(problem, sol)
+    graph = illustrations.graph_table(problem, sol)
     assert graph.groupby("layer")["chosen"].sum().tolist() == [1] * 4
     assert graph.groupby("layer").size().tolist() == [
         len(problem.layers.layer(int(np.flatnonzero(problem.layers.targets == t)[0]))) for t in sol.order
     ]
     q = graph[graph.chosen].sort_values("layer")[[f"q{j}" for j in range(1, 7)]].to_numpy()
     np.testing.assert_allclose(q, sol.configurations)
-    assert len(plots.configuration_graph(graph).axes) == 1
+    assert len(illustrations.configuration_graph(graph).axes) == 1
 
 
 def test_save_figure_writes_pdf_and_png(tmp_path, tsp_df):
