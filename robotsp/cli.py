@@ -21,6 +21,8 @@ from .errors import InputError, RobotspError
 EXIT_COMPLETE, EXIT_INCOMPLETE, EXIT_BAD_INPUT = 0, 1, 2
 #: largest trajectory sampling step (s) and animation frame rate (1/s)
 MAX_DT, MAX_FPS = 1.0, 240.0
+#: stages of Solution.stage_cpu that are Step 3 (planning and time parametrisation)
+STEP3_STAGES = ("plan", "timeparam")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -166,15 +168,48 @@ def _json(payload: dict) -> str:
     return json.dumps(payload, indent=1) + "\n"
 
 
-def _emit(outputs: dict, out: str | None, payload: dict) -> None:
-    """Write the JSON to ``out`` (with the other outputs, all or nothing) or print it."""
+def _emit(outputs: dict, out: str | None, payload: dict) -> list[str]:
+    """Write the JSON to ``out`` (``-``: stdout) with the other outputs, all or nothing; the files written."""
     from .files import write_all
 
-    if out:
+    if out and out != "-":
         outputs = {Path(out): _json(payload), **outputs}
     write_all(outputs)
-    if not out:
+    if out == "-":
         sys.stdout.write(_json(payload))
+    return [str(p) for p in outputs]
+
+
+def _say(args, lines: list[str]) -> None:
+    """The summary for people: on stdout, or on stderr when stdout carries the JSON (``--out -``)."""
+    if not args.quiet:
+        stream = sys.stderr if args.out == "-" else sys.stdout
+        stream.write("".join(f"{ln}\n" for ln in lines))
+
+
+def _files_line(files: list[str]) -> str:
+    return f"files           {', '.join(files) if files else 'none (--out FILE.json writes the JSON)'}"
+
+
+def solve_summary(sol, files: list[str]) -> list[str]:
+    """At most 6 lines: targets, C-space cost, execution time, CPU time (Steps 1-2 and 3), files written."""
+    n = 0 if sol.order is None else len(sol.order)
+    step = "" if sol.step_size is None else f", step {np.degrees(sol.step_size):g}°"
+    lines = [f"{sol.method}: {n} targets visited, {sol.status.value}{step}"]
+    if sol.skipped:
+        lines[0] += f", {len(sol.skipped)} unreachable skipped"
+    cost = "n/a" if not np.isfinite(sol.cspace_cost) else f"{sol.cspace_cost:.4f}"
+    lines.append(f"C-space cost    {cost} ({sol.metric})")
+    if sol.execution_time is not None:
+        lines.append(f"execution time  {sol.execution_time:.2f} s")
+    else:
+        why = "Step 3 not run (--no-plan)" if sol.legs is None else f"{len(sol.failures)} leg(s) not planned"
+        lines.append(f"execution time  n/a: {why}")
+    step3 = sum(v for k, v in sol.stage_cpu.items() if k in STEP3_STAGES)
+    steps12 = sol.cpu_time - step3
+    lines.append(f"CPU             {sol.cpu_time:.2f} s (Steps 1-2 {steps12:.2f} s, Step 3 {step3:.2f} s)")
+    lines.append(_files_line(files))
+    return lines
 
 
 def cmd_tsp(args) -> int:
@@ -191,7 +226,7 @@ def cmd_tsp(args) -> int:
     tour = solve_tsp(pts, solver=args.solver, start=0, seed=args.seed, time_limit=args.time_limit)
     nodes = np.asarray(tour.tour, int)
     visit = tasks.indices[nodes] if args.no_home else tasks.indices[nodes[1:] - 1]
-    _emit(
+    files = _emit(
         {},
         args.out,
         {
@@ -205,6 +240,15 @@ def cmd_tsp(args) -> int:
             "cpu_time": tour.cpu_time,
         },
     )
+    proof = "optimal" if tour.optimal else "no optimality proof"
+    if not tour.optimal and tour.gap is not None and np.isfinite(tour.gap):
+        proof = f"within {100 * tour.gap:.2f} % of optimal"
+    start = "" if args.no_home else " and home"
+    _say(args, [
+        f"{tour.solver}: tour of {len(visit)} targets{start}, {tour.cost:.4f} m ({proof})",
+        f"CPU             {tour.cpu_time:.2f} s",
+        _files_line(files),
+    ])  # fmt: skip
     return EXIT_COMPLETE
 
 
@@ -230,7 +274,7 @@ def cmd_solve(args) -> int:
         raise InputError("--trajectory needs Step 3: drop --no-plan")
     outputs = {}
     for opt in ("out", "trajectory", "html"):
-        if getattr(args, opt):
+        if getattr(args, opt) not in (None, "-"):
             from .files import check_writable
 
             check_writable(getattr(args, opt))
@@ -249,15 +293,16 @@ def cmd_solve(args) -> int:
     if not args.no_plan:
         from .execution import execute
 
-        sol = execute(sol, robot, seed=args.seed, time_limit=args.plan_time)
+        sol = execute(sol, robot, seed=args.seed, time_limit=args.plan_time, progress=_progress(args))
         if args.trajectory and sol.complete:
             outputs[Path(args.trajectory)] = sol.trajectory_csv(args.dt)
     if args.html:
         from . import viz
 
         outputs[Path(args.html)] = viz.page(sol, robot, tasks)
-    _emit(outputs, args.out, sol.to_dict())
-    code = _report(sol, args)
+    files = _emit(outputs, args.out, sol.to_dict())
+    _say(args, solve_summary(sol, files))
+    code = _report(sol, args, tasks)
     if args.show:
         from . import viz
 
@@ -265,9 +310,15 @@ def cmd_solve(args) -> int:
     return code
 
 
-def _report(sol, args) -> int:
-    """One line on stderr for an incomplete answer (and a summary when the JSON went to a file); the exit
-    code."""
+def _progress(args) -> bool:
+    """Progress bars (on stderr) for the long stages: on a terminal, unless --quiet."""
+    return not args.quiet and sys.stderr.isatty()
+
+
+def _report(sol, args, tasks) -> int:
+    """One line on stderr for skipped targets and for an incomplete answer; the exit code."""
+    from .reachability import where
+
     problems = []
     if not sol.solved:
         problems.append(f"{sol.method} stopped without an answer")
@@ -279,21 +330,8 @@ def _report(sol, args) -> int:
     if problems and args.trajectory and not sol.complete:
         problems.append(f"no trajectory written to {args.trajectory}")
     if sol.skipped:
-        rows = list(sol.skipped)
-        print(
-            f"robotsp: warning: skipped {len(rows)} unreachable target(s), task file rows {rows[:10]}"
-            f"{' …' if len(rows) > 10 else ''}",
-            file=sys.stderr,
-        )
-    if args.out:
-        et = sol.execution_time
-        cost = "n/a" if not np.isfinite(sol.cspace_cost) else f"{sol.cspace_cost:.4f}"
-        n = 0 if sol.order is None else len(sol.order)
-        print(
-            f"{sol.method}: {n} targets, C-space cost {cost}, execution time "
-            f"{'n/a' if et is None else f'{et:.2f} s'}, CPU {sol.cpu_time:.2f} s -> {args.out}",
-            file=sys.stderr,
-        )
+        skipped = f"{len(sol.skipped)} unreachable target(s): {where(sol.skipped, tasks)}"
+        print(f"robotsp: warning: skipped {skipped}", file=sys.stderr)
     if not problems:
         return EXIT_COMPLETE
     print(
@@ -395,7 +433,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--plan-time", type=float, default=2.0, metavar="S", help="planning budget per leg (s)")
     s.add_argument("--trajectory", metavar="CSV", help="write the sampled trajectory here")
     s.add_argument("--dt", type=float, default=0.005, help="trajectory sampling step (s)")
-    s.add_argument("--out", metavar="FILE.json", help="write the JSON here instead of stdout")
+    s.add_argument("--out", metavar="FILE.json", help="write the solution's JSON here (- for stdout)")
+    s.add_argument("--quiet", action="store_true", help="print no summary and no progress")
     s.add_argument(
         "--allow-incomplete",
         action="store_true",
@@ -417,7 +456,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--no-home", action="store_true", help="tour over the targets only (as the paper's Fig. 3)"
     )
     t.add_argument("--time-limit", type=float, default=None, help="time limit for the exact solver (s)")
-    t.add_argument("--out", metavar="FILE.json", help="write the JSON here instead of stdout")
+    t.add_argument("--out", metavar="FILE.json", help="write the tour's JSON here (- for stdout)")
+    t.add_argument("--quiet", action="store_true", help="print no summary")
     t.set_defaults(func=cmd_tsp)
 
     v = sub.add_parser(

@@ -160,7 +160,7 @@ def compute_layers(
     kept = [(rows, L) for rows, L in parts if L is not None]
     skipped = np.concatenate([L.skipped if L is not None else tasks.indices[rows] for rows, L in parts])
     if skipped.size and not skip_unreachable:
-        raise _unreachable(skipped)
+        raise _unreachable(tasks, robot, step, skipped, worker)
     if not kept:
         raise UnreachableError(f"every one of the {len(tasks)} target(s) has no valid configuration", skipped)
     counts = np.concatenate([L.counts for _, L in kept])
@@ -176,12 +176,25 @@ def compute_layers(
     )
 
 
-def _unreachable(rows) -> UnreachableError:
-    return UnreachableError(
-        f"{rows.size} target(s) have no valid configuration (task file rows {rows[:10].tolist()}"
-        f"{' …' if rows.size > 10 else ''}); pass skip_unreachable / --skip-unreachable to drop them",
-        rows,
-    )
+def _unreachable(tasks, robot, step, indices, worker=None) -> UnreachableError:
+    from .reachability import unreachable_error
+
+    return unreachable_error(tasks, robot, indices, lambda t: candidates(t, robot, step), worker)
+
+
+def candidates(tasks, robot, step: float = np.pi / 4) -> np.ndarray:
+    """(n, k, b, dof) every IK solution (NaN where none) of each of the k swept poses of each target."""
+    angles = free_dof_angles(step)
+    if tasks.orientations is not None:
+        angles = angles[:1]
+    if tasks.orientations is None:
+        tips = sweep_frames(robot, tasks.tool_positions, tasks.directions, angles)
+    else:
+        tips = pose_frames(tasks.tool_positions, tasks.orientations)[:, None]
+    flange = np.linalg.inv(robot.base_pose) @ tips @ np.linalg.inv(robot.tool.tcp)  # (n,k,4,4), base frame
+    n, k = tips.shape[:2]
+    Q = robot.ik(step).solve(flange.reshape(-1, 4, 4))
+    return Q.reshape(n, k, Q.shape[1], robot.dof)
 
 
 def _layers(tasks, robot, step: float = np.pi / 4, *, skip_unreachable: bool = False, worker=None) -> Layers:
@@ -194,14 +207,8 @@ def _layers(tasks, robot, step: float = np.pi / 4, *, skip_unreachable: bool = F
     ik = robot.ik(step)
     check_candidate_budget(len(angles), ik.max_solutions, step)
     worker = robot.worker() if worker is None else worker
-    if tasks.orientations is None:
-        tips = sweep_frames(robot, tasks.tool_positions, tasks.directions, angles)
-    else:
-        tips = pose_frames(tasks.tool_positions, tasks.orientations)[:, None]
-    flange = np.linalg.inv(robot.base_pose) @ tips @ np.linalg.inv(robot.tool.tcp)  # (n,k,4,4), base frame
-    n, k = tips.shape[:2]
-    Q = ik.solve(flange.reshape(-1, 4, 4))
-    Q = Q.reshape(n, k, Q.shape[1], robot.dof)
+    Q = candidates(tasks, robot, step)
+    n = len(Q)
     ok = np.isfinite(Q).all(axis=-1)
     ok[ok] = robot.within_limits(Q[ok])
     ok[ok] = ~worker.in_collision(Q[ok])
@@ -209,7 +216,7 @@ def _layers(tasks, robot, step: float = np.pi / 4, *, skip_unreachable: bool = F
     counts = np.bincount(tgt, minlength=n)
     empty = np.flatnonzero(counts == 0)
     if empty.size and not skip_unreachable:
-        raise _unreachable(tasks.indices[empty])
+        raise _unreachable(tasks, robot, step, tasks.indices[empty], worker)
     keep = counts > 0
     if not keep.any():
         raise UnreachableError(f"every one of the {n} target(s) has no valid configuration", tasks.indices)

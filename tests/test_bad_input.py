@@ -165,8 +165,8 @@ def test_seed_out_of_range_is_refused(seed):
 
 def test_lkh_tour_is_reproducible():
     """LKH's tour is the same on every run with the same seed."""
-    a = run_cli("tsp", "--first", "60", "--solver", "lkh", "--seed", "3")
-    b = run_cli("tsp", "--first", "60", "--solver", "lkh", "--seed", "3")
+    a = run_cli("tsp", "--first", "60", "--solver", "lkh", "--seed", "3", "--out", "-")
+    b = run_cli("tsp", "--first", "60", "--solver", "lkh", "--seed", "3", "--out", "-")
     assert a.returncode == 0 and json.loads(a.stdout)["tour"] == json.loads(b.stdout)["tour"]
 
 
@@ -228,7 +228,7 @@ def test_tsp_time_limit_out_of_range(limit):
 
 def test_tiny_exact_time_limit_still_gives_a_tour():
     """A time limit too short for SCIP (or LKH) still returns a valid tour, not an IndexError."""
-    r = run_cli("tsp", "--first", "100", "--solver", "exact", "--time-limit", "1e-5")
+    r = run_cli("tsp", "--first", "100", "--solver", "exact", "--time-limit", "1e-5", "--out", "-")
     assert r.returncode == 0, r.stderr
     d = json.loads(r.stdout)
     assert sorted(d["tour"]) == list(range(100)) and d["optimal"] is False

@@ -42,7 +42,7 @@ def test_solve_writes_json(tmp_path, panel):
 
 def test_tsp_no_home_first_25_matches_paper_optimum(capsys):
     """robotsp tsp --first 25 --solver exact --no-home proves the paper's 0.6354 m optimum."""
-    assert main(["tsp", "--first", "25", "--solver", "exact", "--no-home"]) == 0
+    assert main(["tsp", "--first", "25", "--solver", "exact", "--no-home", "--out", "-"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["optimal"] is True and abs(d["cost"] - 0.6354) < 5e-4
     assert sorted(d["tour"]) == list(range(25))
@@ -50,7 +50,7 @@ def test_tsp_no_home_first_25_matches_paper_optimum(capsys):
 
 def test_tsp_with_home(capsys):
     """With the home, the tour covers the targets (the home is implicit at both ends)."""
-    assert main(["tsp", "--first", "10", "--solver", "rnn"]) == 0
+    assert main(["tsp", "--first", "10", "--solver", "rnn", "--out", "-"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["home"] is True and sorted(d["tour"]) == list(range(10)) and d["optimal"] is False
 
@@ -62,7 +62,8 @@ def test_tsp_sample_reports_file_indices(capsys, panel, home):
     from robotsp import load_robot
     from robotsp.tsp import distance_matrix, tour_cost
 
-    args = ["tsp", "--sample", "12", "--seed", "7", "--solver", "exact"] + ([] if home else ["--no-home"])
+    args = ["tsp", "--sample", "12", "--seed", "7", "--solver", "exact", "--out", "-"]
+    args += [] if home else ["--no-home"]
     assert main(args) == 0
     d = json.loads(capsys.readouterr().out)
     assert sorted(d["tour"]) == sorted(panel.sample(12, seed=7).indices.tolist())
@@ -114,15 +115,68 @@ def test_bad_task_file_one_line(tmp_path, body, message):
 
 
 def test_unreachable_target_one_line(tmp_path):
-    """An unreachable target is named in one line; --skip-unreachable solves the rest and lists it."""
+    """An unreachable target is named in one line by its 1-based task-file line (blank lines counted, as
+    file errors count them) with its reason; --skip-unreachable solves the rest and names it by line too."""
     f = tmp_path / "t.csv"
-    f.write_text("x,y,z,dx,dy,dz\n0.57,0,0.45,1,0,0\n0.57,0.05,0.45,1,0,0\n3,0,0.4,1,0,0\n")
+    f.write_text("x,y,z,dx,dy,dz\n0.57,0,0.45,1,0,0\n\n0.57,0.05,0.45,1,0,0\n3,0,0.4,1,0,0\n")
     r = run_cli("solve", "--tasks", str(f), "--no-plan")
-    assert r.returncode != 0 and "rows [2]" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert "target 2 (line 5) out of reach" in r.stderr
     out = tmp_path / "s.json"
-    assert main(["solve", "--tasks", str(f), "--no-plan", "--skip-unreachable", "--out", str(out)]) == 0
+    r = run_cli("solve", "--tasks", str(f), "--no-plan", "--skip-unreachable", "--out", str(out))
+    assert r.returncode == 0 and "skipped 1 unreachable target(s): target 2 (line 5)" in r.stderr
     d = json.loads(out.read_text())
     assert d["skipped"] == [2] and sorted(d["order"]) == [0, 1]
+
+
+def _summary_values(text: str) -> dict:
+    """The summary's numbers by label (the first number after each label)."""
+    import re
+
+    head, *rest = text.splitlines()
+    vals = {"targets": int(re.search(r"(\d+) targets", head).group(1))}
+    for ln in rest:
+        m = re.match(r"(C-space cost|execution time|CPU)\s+([0-9.]+)", ln)
+        if m:
+            vals[m.group(1)] = float(m.group(2))
+    return vals
+
+
+def test_solve_prints_a_short_summary_that_matches_the_json(tmp_path):
+    """Without --out, solve prints a summary of at most 8 lines and no JSON on stdout; its targets, cost,
+    execution time and CPU time are the solution's (the JSON written with --out), the files it names exist."""
+    out, page = tmp_path / "s.json", tmp_path / "p.html"
+    r = run_cli("solve", "--first", "4", "--out", str(out), "--html", str(page))
+    assert r.returncode == 0, r.stderr
+    d = json.loads(out.read_text())
+    lines = r.stdout.strip().splitlines()
+    assert 1 <= len(lines) <= 8 and not r.stdout.lstrip().startswith("{")
+    v = _summary_values(r.stdout)
+    assert v["targets"] == len(d["order"]) == 4
+    assert v["C-space cost"] == pytest.approx(d["cspace_cost"], abs=5e-5)
+    assert v["execution time"] == pytest.approx(d["execution_time"], abs=5e-3)
+    assert v["CPU"] == pytest.approx(d["cpu_time"], abs=5e-3)
+    assert str(out) in lines[-1] and str(page) in lines[-1]
+
+    r = run_cli("solve", "--first", "4", "--no-plan")
+    assert r.returncode == 0 and 1 <= len(r.stdout.strip().splitlines()) <= 8 and "{" not in r.stdout
+    assert "n/a" in r.stdout and "none" in r.stdout.splitlines()[-1]
+
+
+def test_out_dash_is_json_on_stdout_and_quiet_prints_nothing(tmp_path):
+    """--out - puts the JSON alone on stdout (the summary goes to stderr); --quiet prints no summary; tsp
+    prints its summary unless --out - or --quiet, with the tour length of the JSON."""
+    r = run_cli("solve", "--first", "3", "--no-plan", "--out", "-")
+    assert r.returncode == 0 and json.loads(r.stdout)["order"] and "C-space cost" in r.stderr
+    r = run_cli("solve", "--first", "3", "--no-plan", "--quiet")
+    assert r.returncode == 0 and r.stdout == "" and r.stderr == ""
+    out = tmp_path / "t.json"
+    r = run_cli("tsp", "--first", "10", "--solver", "exact", "--out", str(out))
+    d = json.loads(out.read_text())
+    assert r.returncode == 0 and len(r.stdout.strip().splitlines()) <= 8 and f"{d['cost']:.4f} m" in r.stdout
+    assert "(optimal)" in r.stdout and d["optimal"] is True
+    r = run_cli("tsp", "--first", "10", "--quiet")
+    assert r.returncode == 0 and r.stdout == ""
 
 
 def test_panel_offset_moves_targets(capsys, panel):
@@ -134,7 +188,7 @@ def test_panel_offset_moves_targets(capsys, panel):
 
     offset = np.array([0.02, -0.05, 0.11])
     assert main(["tsp", "--sample", "9", "--seed", "2", "--solver", "two_opt", "--panel-offset",
-                 *map(str, offset)]) == 0  # fmt: skip
+                 *map(str, offset), "--out", "-"]) == 0  # fmt: skip
     d = json.loads(capsys.readouterr().out)
     robot = load_robot(DEFAULT_ROBOT)
     pts = np.vstack([robot.tool_pose(robot.home)[:3, 3], panel.tool_positions[d["tour"]] + offset])

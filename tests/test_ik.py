@@ -128,7 +128,7 @@ def test_collision_filter_agrees_with_fcl(ur5, layers, panel):
 def test_unreachable_target_is_named(ur5):
     """A target out of reach is an error naming its task-file index, or skipped on request."""
     t = Tasks([[0.57, 0.0, 0.45], [3.0, 0.0, 0.4]], [[1, 0, 0], [1, 0, 0]])
-    with pytest.raises(UnreachableError, match=r"rows \[1\]") as e:
+    with pytest.raises(UnreachableError, match=r"target 1 out of reach") as e:
         compute_layers(t, ur5, np.pi / 2)
     assert e.value.indices == (1,)
     L = compute_layers(t, ur5, np.pi / 2, skip_unreachable=True)
