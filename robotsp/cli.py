@@ -70,7 +70,7 @@ def check_options(args) -> None:
             number(v, f"--panel-offset {axis}")
     if getattr(args, "time_limit", None) is not None:
         positive(args.time_limit, "--time-limit (s)")
-    if args.command in ("solve", "viz"):
+    if args.command == "solve":
         number(args.step_size, "--step-size (degrees)", low=0.0, low_open=True, high=360.0)
     if args.command == "solve":
         if getattr(args, "rounds", None) is not None:
@@ -79,6 +79,7 @@ def check_options(args) -> None:
         number(args.dt, "--dt (s)", low=0.0, low_open=True, high=MAX_DT)
     if args.command == "viz":
         number(args.fps, "--fps", low=0.0, low_open=True, high=MAX_FPS)
+        number(args.at, "--at (fraction of the animation)", low=0.0, high=1.0)
 
 
 def _add_robot_options(p, help_text: str = "the arm") -> None:
@@ -342,28 +343,43 @@ def _report(sol, args, tasks) -> int:
 
 
 def cmd_viz(args) -> int:
-    from . import viz
-    from .execution import execute
-    from .files import check_writable, write_all
-    from .methods import solve
+    """Draw a saved solution (its trajectory when given, else a stand-in motion): page, still or both."""
+    import tempfile
 
-    for path in (args.html, args.png):
-        if path:
+    from . import viz
+    from .check import read_solution, read_trajectory
+    from .files import check_writable, write_all
+    from .saved import saved_solution, trajectory_samples
+
+    if args.html is None and args.png is None:
+        raise InputError("robotsp viz: give --html [FILE] and/or --png [FILE] (what to write)")
+    stem = Path(args.solution).with_suffix("")
+    html_path = None if args.html is None else Path(args.html or f"{stem}.html")
+    png_path = None if args.png is None else Path(args.png or f"{stem}.png")
+    for path in (html_path, png_path):
+        if path is not None:
             check_writable(path)
     cell = _cell(args)
-    tasks = _load(args, cell)
-    robot = cell.robot
-    sol = execute(
-        solve(tasks, robot, step_size=np.radians(args.step_size), seed=args.seed), robot, seed=args.seed
-    )
-    html = viz.page(sol, robot, tasks, fps=args.fps)
-    write_all({Path(args.html): html})
-    motion = "trajectories" if sol.complete else "stand-in motion"
-    print(f"{args.html} ({len(html) / 1e6:.1f} MB, {len(sol.order)} targets, {motion})", file=sys.stderr)
-    if args.png:
-        from .screenshot import screenshot
+    sol, tasks = saved_solution(read_solution(args.solution), cell.robot, args.solution)
+    samples = None
+    if args.trajectory:
+        samples = trajectory_samples(read_trajectory(args.trajectory), sol, args.trajectory)
+    html = viz.page(sol, cell.robot, tasks, fps=args.fps, samples=samples)
+    motion = "its trajectory" if samples is not None else "a stand-in motion (no --trajectory)"
+    lines = [f"{sol.method}: {len(sol.order)} targets, {cell.robot.name}, animating {motion}"]
+    with tempfile.TemporaryDirectory(prefix="robotsp-viz-") as tmp:
+        page_path = html_path or Path(tmp) / "page.html"
+        write_all({page_path: html})
+        if html_path is not None:
+            size = f"{len(html) / 1e6:.1f} MB"
+            lines.append(f"page            {html_path} ({size}; opens offline in a browser)")
+        if png_path is not None:
+            from .screenshot import screenshot
 
-        print(screenshot(args.html, args.png), file=sys.stderr)
+            screenshot(page_path, png_path, at=args.at)
+            lines.append(f"still           {png_path}")
+    if not args.quiet:
+        sys.stdout.write("".join(f"{ln}\n" for ln in lines))
     return EXIT_COMPLETE
 
 
@@ -461,16 +477,20 @@ def build_parser() -> argparse.ArgumentParser:
     t.set_defaults(func=cmd_tsp)
 
     v = sub.add_parser(
-        "viz", help="solve (Steps 1-3), write the animated solution as a static page and a still"
+        "viz",
+        help="draw a saved solution as a self-contained page and/or a still (no solving)",
+        description="Draw a solution saved by `robotsp solve --out` as a self-contained animated page "
+        "(--html) and a still of it (--png, headless Chromium: make chromium), without solving again. "
+        "Without a FILE, each goes next to the solution (SOLUTION.html, SOLUTION.png).",
     )
-    _add_task_options(v)
-    _add_robot_options(v)
-    v.add_argument(
-        "--step-size", type=float, default=45.0, metavar="DEG", help="free-DoF discretisation step"
-    )
-    v.add_argument("--html", required=True, metavar="FILE", help="the self-contained HTML page to write")
-    v.add_argument("--png", metavar="FILE", help="a still of the page to write (headless Chromium)")
+    v.add_argument("solution", metavar="SOLUTION.json", help="the solution (robotsp solve --out)")
+    v.add_argument("--trajectory", metavar="CSV", help="its trajectory to animate (solve --trajectory)")
+    _add_robot_options(v, "the arm the solution was made for")
+    v.add_argument("--html", nargs="?", const="", metavar="FILE", help="write the page (or SOLUTION.html)")
+    v.add_argument("--png", nargs="?", const="", metavar="FILE", help="write a still (default SOLUTION.png)")
+    v.add_argument("--at", type=float, default=0.5, help="the still's moment, as a fraction of the animation")
     v.add_argument("--fps", type=float, default=30.0, help="animation frame rate")
+    v.add_argument("--quiet", action="store_true", help="print nothing but errors")
     v.set_defaults(func=cmd_viz)
 
     c = sub.add_parser(

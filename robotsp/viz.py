@@ -105,6 +105,16 @@ def motion(solution, robot, dt: float = 1 / 30):
     return stand_in_motion(solution, robot, dt)
 
 
+def resample(t, Q, leg, dt: float):
+    """A sampled trajectory (t, Q, leg) at times 0, dt, 2·dt, … up to its end (the end included), each joint
+    interpolated linearly: what the animation plays of a trajectory read back from its file."""
+    t, Q, leg = np.asarray(t, float), np.asarray(Q, float), np.asarray(leg, int)
+    n = int(np.floor(t[-1] / dt + 1e-9))
+    ts = np.unique(np.append(dt * np.arange(n + 1), t[-1]))
+    Qs = np.column_stack([np.interp(ts, t, Q[:, j]) for j in range(Q.shape[1])])
+    return ts, Qs, leg[np.clip(np.searchsorted(t, ts), 0, len(t) - 1)]
+
+
 def stand_in_motion(solution, robot, dt: float = 1 / 30, speed: float = STAND_IN_SPEED):
     """Linear joint interpolation along ``solution.path``, each leg at ``speed`` × the velocity limits
     (what the viewer animates until Step 3's trajectories exist); same (t, Q, leg) as ``Solution.sample``."""
@@ -123,8 +133,8 @@ def stand_in_motion(solution, robot, dt: float = 1 / 30, speed: float = STAND_IN
 # --------------------------------------------------------------------------- camera
 @dataclass(frozen=True)
 class Camera:
-    """Where the view looks from: the camera at ``eye`` looking at ``target`` (both in the robot base frame,
-    metres), ``fov`` the vertical field of view in degrees."""
+    """Where the view looks from: the camera at ``eye`` looking at ``target`` (both in the world frame of the
+    scene, metres), ``fov`` the vertical field of view in degrees."""
 
     eye: tuple = (-0.5, -1.2, 0.3)
     target: tuple = (0.38, 0.0, 0.42)
@@ -144,7 +154,33 @@ class Camera:
             raise InputError(f"camera fov must be in (0, 180) degrees, got {self.fov!r}")
 
 
-DEFAULT_CAMERA = Camera()  # low, behind the robot on its right: the drill shows between wrist and panel
+DEFAULT_CAMERA = Camera()  # a fixed view; the scenes of robotsp fit their own to the cell (fitted_camera)
+FIT_MARGIN = 1.1  # the fitted view leaves this much room around the robot and the targets
+
+
+def fitted_camera(robot, tasks, Q=None, fov: float = 40.0) -> Camera:
+    """A view of the robot's joints (at home and at configurations ``Q``) and every target, whole in the
+    frame: it looks at their bounding sphere's centre, from the side the tool comes from and off to one
+    side of it, far enough for the sphere to fill the vertical field of view ``fov`` (degrees)."""
+    Qs = np.vstack([robot.home, *([] if Q is None else [np.atleast_2d(Q)])])
+    pts = np.vstack([tasks.tool_positions, tasks.positions, *(_joint_origins(robot, q) for q in Qs)])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre = (lo + hi) / 2
+    radius = max(float(np.linalg.norm(pts - centre, axis=1).max()), 0.05)
+    d = np.asarray(tasks.directions, float).mean(axis=0)
+    d = np.array([d[0], d[1], 0.0])
+    d = d / np.linalg.norm(d) if np.linalg.norm(d) > 1e-6 else np.array([1.0, 0.0, 0.0])
+    side = np.cross([0.0, 0.0, 1.0], d)
+    view = 0.6 * d + 0.8 * side  # looking along the drilling direction, from the robot's right
+    dist = FIT_MARGIN * radius / np.sin(np.radians(fov) / 2)
+    return Camera(eye=tuple(centre - dist * view), target=tuple(centre), fov=fov)
+
+
+def _joint_origins(robot, q) -> np.ndarray:
+    """(njoints, 3) the world position of every joint of ``robot`` at configuration q."""
+    data = robot.model.createData()
+    pin.forwardKinematics(robot.model, data, np.asarray(q, float))
+    return np.array([data.oMi[j].translation for j in range(robot.model.njoints)])
 
 
 # --------------------------------------------------------------------------- drawing coal geometries
@@ -211,7 +247,7 @@ class Scene:
 
     ``viewer``: a ``meshcat.Visualizer`` to draw into, None (or True) to start a meshcat server, or False for
     no viewer (headless: commands are recorded in-process, for the static export only). ``camera``: the view
-    (``DEFAULT_CAMERA`` when None).
+    (fitted to the robot and the targets when None: ``fitted_camera``).
 
     Each moving joint is one node (``robot/<joint>``) holding its bodies' geometries at their fixed
     placements, so posing or animating the arm moves one node per joint."""
@@ -229,7 +265,7 @@ class Scene:
         self.live = viewer is not False
         self._data = robot.model.createData()
         self._joints = [robot.model.names[j] for j in range(1, robot.model.njoints)]
-        self._build(DEFAULT_CAMERA if camera is None else camera)
+        self._build(fitted_camera(robot, tasks) if camera is None else camera)
 
     @property
     def url(self) -> str | None:
@@ -326,14 +362,18 @@ class Scene:
                 time.sleep(pause)
         return len(Q)
 
-    def play(self, solution, *, fps: float = 30.0, loop: bool = False, play: bool = True):
-        """Animate the solution's motion in real time (Step 3's trajectories, else the stand-in) and trace
-        the drill tip's path; returns the sampled (t, Q, leg). The animation lasts ``t[-1]``: the solution's
-        execution time when Step 3's trajectories are complete."""
+    def play(self, solution, *, fps: float = 30.0, loop: bool = False, play: bool = True, samples=None):
+        """Animate the solution's motion in real time (``samples``: a sampled trajectory (t, Q, leg) to play,
+        e.g. read back from its file; else Step 3's trajectories, else the stand-in) and trace the tool tip's
+        path; returns the (t, Q, leg) played. The animation lasts ``t[-1]``: the execution time when the
+        trajectories are complete."""
         check(solution, self.robot, self.tasks)
         if not fps > 0:
             raise InputError(f"fps must be positive, got {fps}")
-        t, Q, leg = motion(solution, self.robot, 1.0 / fps)
+        if samples is None:
+            t, Q, leg = motion(solution, self.robot, 1.0 / fps)
+        else:
+            t, Q, leg = resample(*samples, 1.0 / fps)
         tip = self.robot.tool_positions(Q).T.astype(np.float32)
         line = mg.Line(mg.PointsGeometry(tip), mg.LineBasicMaterial(color=TRACE_COLOR))
         self.vis["tip_path"].set_object(line)
@@ -472,14 +512,31 @@ def page_commands(html: str) -> list[dict]:
 
 
 def page(
-    solution, robot, tasks, *, fps: float = 30.0, loop: bool = True, camera: Camera | None = None
+    solution,
+    robot,
+    tasks,
+    *,
+    fps: float = 30.0,
+    loop: bool = True,
+    camera: Camera | None = None,
+    samples=None,
+    title: str | None = None,
 ) -> str:
-    """The animated solution as one self-contained static HTML page (its text) that opens offline."""
+    """The animated solution as one self-contained static HTML page (its text) that opens offline: titled
+    (``title``, else the method, targets and robot), with a legend of its colours; ``samples``: the sampled
+    trajectory (t, Q, leg) to play instead of the solution's own motion."""
+    from .legend import decorate
+
     check(solution, robot, tasks)
     scene = Scene(robot, tasks, viewer=False, camera=camera)
     scene.draw(solution)
-    scene.play(solution, fps=fps, loop=loop)
-    html = scene.static_html()
+    t = scene.play(solution, fps=fps, loop=loop, samples=samples)[0]
+    real = samples is not None or solution.complete
+    if title is None:
+        title = f"RoboTSP solution: {solution.method}, {len(solution.order)} targets, {robot.name}"
+    colors = {"robot": ROBOT_COLOR, "tool": TOOL_COLOR, "tour": TOUR_COLOR, "trace": TRACE_COLOR,
+              "panel": PANEL_COLOR, "obstacle": OBSTACLE_COLOR}  # fmt: skip
+    html = decorate(scene.static_html(), title, colors, duration=float(t[-1]), planned=real)
     bad = external_references(html)
     if bad:
         raise RobotspError(f"the static page would need remote resources: {bad[0]!r}")
@@ -489,7 +546,8 @@ def page(
 def write_html(
     solution, robot, tasks, path, *, fps: float = 30.0, loop: bool = True, camera: Camera | None = None
 ) -> Path:
-    """Write the animated solution as one self-contained static HTML page that opens offline from a file."""
+    """Write the animated solution as one self-contained static HTML page that opens offline from a file
+    (``page``)."""
     path = Path(path)
     html = page(solution, robot, tasks, fps=fps, loop=loop, camera=camera)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -1,5 +1,5 @@
-"""Why targets are unreachable: out of reach, joint limits, collision (with what), the reversed-direction hint,
-and targets named by their 1-based task-file line."""
+"""Why targets are unreachable: out of reach, joint limits, collision (with what), the reversed-direction
+hint, and targets named by their 1-based task-file line."""
 
 import numpy as np
 import pytest
