@@ -50,11 +50,15 @@ $(NB_BUILD)/0%.ipynb: $(NB_DIR)/0%.ipynb $(NB_DEPS)
 # a notebook's parameter file, when it has one, is a prerequisite too
 $(foreach n,$(NB_NAMES),$(eval $(NB_BUILD)/$(n).ipynb: $(wildcard $(NB_PARAMS)/$(n).yaml)))
 
+# solve (Steps 1-3) into build/, then draw that saved solution and its trajectory as the page and its still;
 # the still needs a headless browser: order-only, so an installed one never makes tour.png out of date
 $(NB_FIGURES)/tour.png: $(NB_DEPS) | chromium
-	@mkdir -p $(NB_FIGURES); start=$$(date +%s); \
-	$(PY) -m robotsp.cli viz --html $(NB_FIGURES)/tour.html --png $@ $(if $(QUICK),--first 25); rc=$$?; \
-	echo "viz (tour.html, tour.png): $$(( $$(date +%s) - start )) s"; exit $$rc
+	@mkdir -p $(NB_FIGURES) $(NB_BUILD); start=$$(date +%s); \
+	$(PY) -m robotsp.cli solve $(if $(QUICK),--first 25) --quiet \
+	  --out $(NB_BUILD)/tour.json --trajectory $(NB_BUILD)/tour.csv && \
+	$(PY) -m robotsp.cli viz $(NB_BUILD)/tour.json --trajectory $(NB_BUILD)/tour.csv \
+	  --html $(NB_FIGURES)/tour.html --png $@ --quiet; rc=$$?; \
+	echo "solve + viz (tour.html, tour.png): $$(( $$(date +%s) - start )) s"; exit $$rc
 
 # Chromium for the still: Debian's package, installed with apt-get when missing and running as root.
 CHROMIUM_NAMES := chromium chromium-browser google-chrome google-chrome-stable

@@ -490,36 +490,98 @@ def _run_viz(*args, env=None):
     )
 
 
+@pytest.fixture(scope="module")
+def saved(tmp_path_factory):
+    """A 4-hole solution of the default cell saved by robotsp solve: (solution JSON, trajectory CSV)."""
+    d = tmp_path_factory.mktemp("saved")
+    sol, traj = d / "s.json", d / "s.csv"
+    assert main(["solve", "--first", "4", "--out", str(sol), "--trajectory", str(traj), "--quiet"]) == 0
+    return sol, traj
+
+
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["--first", "0"], "--first: must be at least 1"),
-        (["--step-size", "0"], "--step-size (degrees) must be > 0"),
         (["--fps", "-1"], "--fps must be > 0"),
-        (["--tasks", "missing.csv"], "missing.csv"),
+        (["--at", "2"], "--at (fraction of the animation) must be <= 1"),
+        (["--robot", "ur5"], "robot is 'denso_vs060' but the cell's robot has 'ur5'"),
+        (["--trajectory", "missing.csv"], "missing.csv"),
         (["--robot", "ur7"], "unknown robot 'ur7'"),
     ],
 )
-def test_cli_viz_bad_input_is_one_line_and_exit_2(tmp_path, args, message):
-    """robotsp viz with a bad option ends with exit 2 and one line on stderr naming it, no traceback."""
-    r = _run_viz("--html", str(tmp_path / "t.html"), *args)
+def test_cli_viz_bad_input_is_one_line_and_exit_2(saved, tmp_path, args, message):
+    """robotsp viz with a bad option or a solution of another robot ends with exit 2 and one line on stderr
+    naming it, no traceback, nothing written."""
+    r = _run_viz(str(saved[0]), "--html", str(tmp_path / "t.html"), *args)
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and message in lines[0] and "Traceback" not in r.stderr
+    assert len(lines) == 1 and message in lines[0] and "Traceback" not in r.stderr, r.stderr
     assert not (tmp_path / "t.html").exists()
+    r = _run_viz(str(tmp_path / "none.json"), "--html")
+    assert r.returncode == 2 and "does not exist" in r.stderr
 
 
-def test_cli_viz_without_chromium_writes_the_page_then_fails_in_one_line(tmp_path):
+def test_cli_viz_draws_the_saved_solution_and_its_trajectory(saved, tmp_path):
+    """robotsp viz SOLUTION.json --trajectory CSV --html writes, next to the solution unless given a file, a
+    titled page with a legend whose animation lasts the saved execution time and whose holes are coloured by
+    the saved order (no solving: the page is the one viz.page draws of the solution loaded back)."""
+    import json
+    import shutil
+
+    sol_file = shutil.copy(saved[0], tmp_path / "mine.json")
+    r = _run_viz(str(sol_file), "--trajectory", str(saved[1]), "--html")
+    assert r.returncode == 0, r.stderr
+    html = (tmp_path / "mine.html").read_text()
+    d = json.loads(saved[0].read_text())
+    assert abs(_duration(_animation(html)) - d["execution_time"]) < 1e-3
+    assert "<title>RoboTSP solution: robotsp, 4 targets, denso_vs060</title>" in html
+    assert 'id="robotsp-legend"' in html and "task-space tour" in html and "planned trajectories" in html
+    r = _run_viz(str(sol_file), "--html", str(tmp_path / "stand_in.html"))
+    assert r.returncode == 0 and "stand-in motion" in (tmp_path / "stand_in.html").read_text()
+    r = _run_viz(str(sol_file))
+    assert r.returncode == 2 and "--html" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_cli_viz_without_chromium_writes_the_page_then_fails_in_one_line(saved, tmp_path):
     """robotsp viz --png with no browser on PATH writes the page, then exits 1 (an output could not be made)
-    with one line saying how to install Chromium; without --html it is a usage error (exit 2)."""
+    with one line saying how to install Chromium."""
     env = {"PATH": str(tmp_path), "HOME": str(tmp_path)}
     html, png = tmp_path / "t.html", tmp_path / "t.png"
-    r = _run_viz("--html", str(html), "--png", str(png), "--first", "2", env=env)
+    r = _run_viz(str(saved[0]), "--html", str(html), "--png", str(png), env=env)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert r.stderr.strip().splitlines()[-1].startswith("robotsp: error: no Chromium found")
     assert "make chromium" in r.stderr and html.is_file() and not png.exists()
-    r = _run_viz("--first", "2")
-    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "--html" in r.stderr
+
+
+def test_resample_interpolates_each_joint(solution6):
+    """resample gives samples dt apart to the end, each joint the linear interpolation of the samples (numpy's
+    interp as the reference at every sample), and the leg of the sample at or after each time."""
+    t, Q, leg = solution6.sample(0.01)
+    ts, Qs, legs = viz.resample(t, Q, leg, 1 / 7)
+    assert ts[0] == 0 and ts[-1] == t[-1] and np.all(np.diff(ts) <= 1 / 7 + 1e-12)
+    k = len(ts) // 2
+    j = np.searchsorted(t, ts[k])
+    w = (ts[k] - t[j - 1]) / (t[j] - t[j - 1])
+    assert np.allclose(Qs[k], (1 - w) * Q[j - 1] + w * Q[j])
+    assert legs[k] == leg[j]
+
+
+@pytest.mark.parametrize("offset", [(0.0, 0.0, 0.0), (0.15, -0.3, 0.2)])
+def test_fitted_camera_sees_the_robot_and_every_target(panel, offset):
+    """The fitted view holds every target and every joint of the arm at home within its vertical field of view
+    (the angle of each point off the view axis, computed here from the eye and target), for a panel moved
+    about the cell."""
+    tasks = panel.moved(offset)
+    robot = load_robot("ur5", default_scene(tasks))
+    cam = viz.fitted_camera(robot, tasks)
+    data = robot.model.createData()
+    pin.forwardKinematics(robot.model, data, robot.home)
+    pts = np.vstack([tasks.positions, [data.oMi[j].translation for j in range(robot.model.njoints)]])
+    axis = np.subtract(cam.target, cam.eye)
+    rays = pts - cam.eye
+    off = np.degrees(np.arccos(rays @ axis / np.linalg.norm(rays, axis=1) / np.linalg.norm(axis)))
+    assert off.max() < cam.fov / 2
+    assert off.max() > 0.5 * cam.fov / 2  # fitted, not far away
 
 
 def _hue_pixels(rgb: np.ndarray, color, hue_tol: float = 0.03, min_sat: float = 0.6) -> int:
@@ -531,11 +593,13 @@ def _hue_pixels(rgb: np.ndarray, color, hue_tol: float = 0.03, min_sat: float = 
     return int(np.count_nonzero((dh < hue_tol) & (hsv[..., 1] > min_sat) & (hsv[..., 2] > 0.15)))
 
 
-def test_page_renders_in_headless_chromium(chromium, tmp_path):
-    """``robotsp viz --html --png`` writes a page that Chromium (found on PATH) renders offline: the still
-    shows the scene (not blank), the robot's orange, and the first and last visit colours of the holes."""
+def test_page_renders_in_headless_chromium(chromium, saved, tmp_path):
+    """``robotsp viz SOLUTION.json --html --png`` writes a page that Chromium (found on PATH) renders offline:
+    the still shows the scene (not blank), the robot's orange, the first and last visit colours of the holes,
+    and the legend's box (top left, white)."""
     html, png = tmp_path / "tour.html", tmp_path / "tour.png"
-    assert main(["viz", "--html", str(html), "--png", str(png), "--first", str(FIRST)]) == 0
+    args = ["viz", str(saved[0]), "--trajectory", str(saved[1]), "--html", str(html), "--png", str(png)]
+    assert main(args) == 0
     img = matplotlib.image.imread(png)[..., :3]
     assert img.shape[:2] == (800, 1280)
     not_background = np.any(np.abs(img - np.asarray(viz.BACKGROUND)) > 0.05, axis=-1)
@@ -545,3 +609,4 @@ def test_page_renders_in_headless_chromium(chromium, tmp_path):
     cmap = matplotlib.colormaps["viridis"]
     assert _hue_pixels(img, cmap(1.0)[:3], min_sat=0.7) >= 4
     assert _hue_pixels(img, cmap(0.0)[:3], min_sat=0.7) >= 4
+    assert _hue_pixels(img[:200, :500], robot) > 20  # the legend's orange swatch
