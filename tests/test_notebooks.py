@@ -195,4 +195,5 @@ def test_quick_figures_write_only_under_build_quick():
         for flag in ("results_dir", "figures_dir", "html_path"):
             if f"-p {flag} " in line:
                 assert line.split(f"-p {flag} ")[1].startswith("build/quick/"), (name, flag)
-    assert "robotsp.cli viz --html build/quick/figures/tour.html --png build/quick/figures/tour.png" in out
+    assert "robotsp.cli solve --first 25 --quiet" in out and "--out build/quick/tour.json" in out
+    assert "--html build/quick/figures/tour.html --png build/quick/figures/tour.png" in out
