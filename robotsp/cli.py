@@ -416,7 +416,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_robot_options(s)
     s.add_argument("--method", default="robotsp", help=f"one of {', '.join(METHODS.names())}")
     s.add_argument(
-        "--step-size", type=float, default=45.0, metavar="DEG", help="free-DoF discretisation step"
+        "--step-size",
+        type=float,
+        default=45.0,
+        metavar="DEG",
+        help="free-DoF discretisation step, in degrees (robotsp.solve's step_size is in radians)",
     )
     s.add_argument(
         "--tsp",
