@@ -241,6 +241,22 @@ def obstacle_geometries(robot) -> list[pin.GeometryObject]:
 
 
 # --------------------------------------------------------------------------- the scene
+_SERVER: list = []  # the meshcat Visualizer whose server this process started, while it runs
+
+
+def shared_visualizer() -> meshcat.Visualizer:
+    """The meshcat server this process started, while it is running, else a new one: a notebook cell run
+    again redraws in the same viewer instead of leaving another server process behind."""
+    for vis in _SERVER:
+        proc = getattr(vis.window, "server_proc", None)
+        if proc is not None and proc.poll() is None:
+            return vis
+    with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints its URL; callers decide where
+        vis = meshcat.Visualizer()
+    _SERVER[:] = [vis]
+    return vis
+
+
 class Scene:
     """The meshcat scene of a robot in its workcell with the targets: build it once, then draw a solution,
     pose the robot (``display``), play the motion (``play``) or export it (``static_html``).
@@ -258,8 +274,7 @@ class Scene:
         if viewer is False:
             self.vis = offline_visualizer()
         elif viewer is None or viewer is True:
-            with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints its URL; callers decide where
-                self.vis = meshcat.Visualizer()
+            self.vis = shared_visualizer()
         else:
             self.vis = viewer
         self.live = viewer is not False
@@ -393,6 +408,14 @@ class Scene:
         self.vis.set_animation(anim, play=play, repetitions=10**6 if loop else 1)
         self.animation = anim
         return t, Q, leg
+
+    def view(self, height: int = 480) -> None:
+        """Show the live viewer inline here, in Jupyter (the same viewer, e.g. beside the animation it plays);
+        nothing headless or outside Jupyter."""
+        if self.live and _in_notebook():
+            from IPython.display import display
+
+            display(self.jupyter_cell(height))
 
     def stop(self):
         """Remove the animation so that ``display`` poses the robot again."""

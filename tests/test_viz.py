@@ -248,6 +248,24 @@ def test_serve_on_localhost(solution6, robot6, tasks6):
     assert scene.vis.window.server_proc.poll() is not None
 
 
+def test_scenes_share_one_live_server(solution6, robot6, tasks6):
+    """A second live scene (a notebook cell run again) draws into the server the first started, so no
+    server process is left behind; once it is closed, the next scene starts a new one."""
+    first = viz.show(solution6, robot6, tasks6, viewer=None)
+    try:
+        second = viz.show(solution6, robot6, tasks6, viewer=None)
+        proc = first.vis.window.server_proc
+        assert second.vis.window.server_proc is proc and proc.poll() is None
+    finally:
+        first.close()
+    assert proc.poll() is not None
+    third = viz.Scene(robot6, tasks6, viewer=None)
+    try:
+        assert third.vis.window.server_proc is not proc and third.vis.window.server_proc.poll() is None
+    finally:
+        third.close()
+
+
 # --------------------------------------------------------------------------- what is drawn, and where
 def test_arm_is_drawn_from_its_visual_model_where_pinocchio_places_it(robot6, tasks6):
     """Every geometry of ``robot.visual_model`` is drawn, in the robot's colour, with its coal mesh's
