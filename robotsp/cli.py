@@ -1,7 +1,7 @@
-"""Command line: ``robotsp solve`` (the whole pipeline) and ``robotsp tsp`` (Step 1 alone), JSON out;
-``robotsp viz`` (the animated solution as a static page and a still); ``robotsp check`` (an independent
-verdict on a solution and its trajectory). The cell is ``--cell`` (a file or a shipped cell), else the
-default cell with the arm of the robot options.
+"""Command line: ``robotsp solve`` (the whole pipeline) and ``robotsp tsp`` (Step 1 alone), a short summary on
+stdout and the JSON where asked (``--out FILE``, ``--out -``); ``robotsp viz`` (a saved solution as a static
+page and a still); ``robotsp check`` (an independent verdict on a solution and its trajectory). The cell is
+``--cell`` (a file or a shipped cell), else the default cell with the arm of the robot options.
 
 Exit codes: 0 = a complete answer; 1 = incomplete (legs not planned, a method stopped without an answer,
 an output that could not be made) unless ``--allow-incomplete``; 2 = bad input. Every failure prints one
