@@ -34,6 +34,37 @@ METHODS: Registry[Method] = Registry("method", [
 __all__ = ["METHODS", "Method", "catalogue", "option_names", "solve"]
 
 
+def _summary(member) -> str:
+    """The first sentence of a registered member's class docstring, on one line."""
+    doc = " ".join((type(member).__doc__ or "").split("\n\n")[0].split())
+    if hasattr(member, "solver"):
+        doc = doc.replace("``solver``", f"``{member.solver}``")
+    return doc.split(". ")[0].rstrip(".")
+
+
+def _options(method: Method) -> str:
+    params = inspect.signature(method.solve).parameters
+    return ", ".join(f"{n}={params[n].default!r}" for n in option_names(method)) or "none"
+
+
+def catalogue() -> str:
+    """The registered methods (with their options and defaults), metrics and Step 1 TSP solvers, as text."""
+    lines = ["Methods (``method``) and their options, with defaults (``time_limit`` in seconds):"]
+    lines += [f"    {m.name}: {_summary(m)}. Options: {_options(m)}." for m in METHODS.values()]
+    lines += ["", "Metrics (``metric``):"]
+    lines += [f"    {m.name}: {_summary(m)}." for m in METRICS.values()]
+    lines += ["", "Step 1 TSP solvers (option ``tsp`` of robotsp and tsp_cspace):"]
+    lines += [f"    {s.name}: {_summary(s)}." for s in TSP_SOLVERS.values()]
+    return "\n".join(lines)
+
+
+def _listing_the_registries(fn):
+    """``fn`` with the catalogue appended to its docstring, so that help() lists what is registered now."""
+    fn.__doc__ = f"{fn.__doc__}\n\n{textwrap.indent(catalogue(), '    ')}"
+    return fn
+
+
+@_listing_the_registries
 def solve(
     tasks: Tasks,
     robot: Robot | None = None,
@@ -63,30 +94,3 @@ def solve(
             tasks, robot, step_size=step_size, metric=metric, skip_unreachable=skip_unreachable
         )
     return m.solve(problem, **options)
-
-
-def _summary(member) -> str:
-    """The first sentence of a registered member's class docstring, on one line."""
-    doc = " ".join((type(member).__doc__ or "").split("\n\n")[0].split())
-    if hasattr(member, "solver"):
-        doc = doc.replace("``solver``", f"``{member.solver}``")
-    return doc.split(". ")[0].rstrip(".")
-
-
-def _options(method: Method) -> str:
-    params = inspect.signature(method.solve).parameters
-    return ", ".join(f"{n}={params[n].default!r}" for n in option_names(method)) or "none"
-
-
-def catalogue() -> str:
-    """The registered methods (with their options and defaults), metrics and Step 1 TSP solvers, as text."""
-    lines = ["Methods (``method``) and their options, with defaults (``time_limit`` in seconds):"]
-    lines += [f"    {m.name}: {_summary(m)}. Options: {_options(m)}." for m in METHODS.values()]
-    lines += ["", "Metrics (``metric``):"]
-    lines += [f"    {m.name}: {_summary(m)}." for m in METRICS.values()]
-    lines += ["", "Step 1 TSP solvers (option ``tsp`` of robotsp and tsp_cspace):"]
-    lines += [f"    {s.name}: {_summary(s)}." for s in TSP_SOLVERS.values()]
-    return "\n".join(lines)
-
-
-solve.__doc__ = f"{solve.__doc__}\n\n{textwrap.indent(catalogue(), '    ')}"
