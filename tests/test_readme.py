@@ -74,3 +74,20 @@ def test_cli_help_states_the_step_size_unit(command):
     )
     text = " ".join(r.stdout.split())
     assert "in degrees (robotsp.solve's step_size is in radians)" in text
+
+
+def test_quick_start_commands_run(tmp_path, chromium):
+    """The quick start's robotsp commands, as written but on 3 holes instead of 25 (``--first 25`` →
+    ``--first 3``), run one after the other in a fresh folder: each exits 0 and the page and the still it
+    promises are there (make install and make chromium are the session's own set-up)."""
+    text = README.read_text(encoding="utf-8")
+    block = text.split("## Quick start", 1)[1].split("```sh\n", 1)[1].split("```", 1)[0]
+    commands = [ln.split("#")[0].split() for ln in block.splitlines() if ln.startswith("robotsp ")]
+    assert [c[1] for c in commands] == ["solve", "viz"]
+    for cmd in commands:
+        args = " ".join(cmd[1:]).replace("--first 25", "--first 3").split()
+        r = subprocess.run(
+            [sys.executable, "-m", "robotsp.cli", *args], cwd=tmp_path, capture_output=True, text=True
+        )
+        assert r.returncode == 0, r.stderr
+    assert (tmp_path / "tour.html").is_file() and (tmp_path / "tour.png").is_file()
