@@ -303,7 +303,7 @@ def cmd_solve(args) -> int:
         outputs[Path(args.html)] = viz.page(sol, robot, tasks)
     files = _emit(outputs, args.out, sol.to_dict())
     _say(args, solve_summary(sol, files))
-    code = _report(sol, args, tasks)
+    code = _report(sol, args, tasks, robot)
     if args.show:
         from . import viz
 
@@ -316,10 +316,8 @@ def _progress(args) -> bool:
     return not args.quiet and sys.stderr.isatty()
 
 
-def _report(sol, args, tasks) -> int:
+def _report(sol, args, tasks, robot) -> int:
     """One line on stderr for skipped targets and for an incomplete answer; the exit code."""
-    from .reachability import where
-
     problems = []
     if not sol.solved:
         problems.append(f"{sol.method} stopped without an answer")
@@ -331,7 +329,12 @@ def _report(sol, args, tasks) -> int:
     if problems and args.trajectory and not sol.complete:
         problems.append(f"no trajectory written to {args.trajectory}")
     if sol.skipped:
-        skipped = f"{len(sol.skipped)} unreachable target(s): {where(sol.skipped, tasks)}"
+        from .ik import candidates
+        from .reachability import describe
+
+        step = np.radians(args.step_size)
+        why = describe(tasks, robot, sol.skipped, lambda t: candidates(t, robot, step))
+        skipped = f"{len(sol.skipped)} unreachable target(s): {why}"
         print(f"robotsp: warning: skipped {skipped}", file=sys.stderr)
     if not problems:
         return EXIT_COMPLETE

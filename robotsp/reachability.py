@@ -65,13 +65,6 @@ def task_lines(tasks) -> dict[int, int]:
     return {int(i): numbers[int(i)] for i in tasks.indices if 0 <= int(i) < len(numbers)}
 
 
-def where(indices, tasks, limit: int = 10) -> str:
-    """``target 2 (line 4), target 7 (line 9), …``: the first ``limit`` targets by index and file line."""
-    lines = task_lines(tasks)
-    names = [f"target {i}" + (f" (line {lines[i]})" if i in lines else "") for i in map(int, indices)]
-    return ", ".join(names[:limit]) + (", …" if len(names) > limit else "")
-
-
 def _valid(Q, robot, worker) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Masks (n, k, b) of the candidates: solved, within the joint limits, and free of collision."""
     solved = np.isfinite(Q).all(axis=-1)
@@ -120,15 +113,21 @@ def diagnose(tasks, robot, indices, candidates, worker=None) -> tuple[Diagnosis,
     return tuple(out)
 
 
-def unreachable_error(tasks, robot, indices, candidates, worker=None) -> UnreachableError:
-    """The UnreachableError for targets ``indices`` (task-file indices): how many, then the first ones each
-    with its line, reason and direction hint, in one line."""
+def describe(tasks, robot, indices, candidates, worker=None) -> str:
+    """The first MAX_DIAGNOSED of targets ``indices`` (task-file indices), each with its line, reason and
+    direction hint, then how many more, in one line."""
     indices = np.asarray(indices, dtype=int)
     found = diagnose(tasks, robot, indices, candidates, worker)
     more = indices.size - len(found)
-    listed = "; ".join(d.text() for d in found) + (f"; {more} more" if more > 0 else "")
+    return "; ".join(d.text() for d in found) + (f"; {more} more" if more > 0 else "")
+
+
+def unreachable_error(tasks, robot, indices, candidates, worker=None) -> UnreachableError:
+    """The UnreachableError for targets ``indices`` (task-file indices): how many, then ``describe``."""
+    indices = np.asarray(indices, dtype=int)
     return UnreachableError(
-        f"{indices.size} target(s) have no valid configuration: {listed}; "
+        f"{indices.size} target(s) have no valid configuration: "
+        f"{describe(tasks, robot, indices, candidates, worker)}; "
         "pass skip_unreachable / --skip-unreachable to drop them",
         indices,
     )

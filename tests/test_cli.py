@@ -124,7 +124,7 @@ def test_unreachable_target_one_line(tmp_path):
     assert "target 2 (line 5) out of reach" in r.stderr
     out = tmp_path / "s.json"
     r = run_cli("solve", "--tasks", str(f), "--no-plan", "--skip-unreachable", "--out", str(out))
-    assert r.returncode == 0 and "skipped 1 unreachable target(s): target 2 (line 5)" in r.stderr
+    assert r.returncode == 0 and "skipped 1 unreachable target(s): target 2 (line 5) out of reach" in r.stderr
     d = json.loads(out.read_text())
     assert d["skipped"] == [2] and sorted(d["order"]) == [0, 1]
 
