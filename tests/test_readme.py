@@ -79,7 +79,7 @@ def test_cli_help_states_the_step_size_unit(command):
 def test_quick_start_commands_run(tmp_path, chromium):
     """The quick start's robotsp commands, as written but on 3 holes instead of 25 (``--first 25`` →
     ``--first 3``), run one after the other in a fresh folder: each exits 0 and the page and the still it
-    promises are there (make install and make chromium are the session's own set-up)."""
+    promises are there (make install and make chromium are this checkout's set-up, done beforehand)."""
     text = README.read_text(encoding="utf-8")
     block = text.split("## Quick start", 1)[1].split("```sh\n", 1)[1].split("```", 1)[0]
     commands = [ln.split("#")[0].split() for ln in block.splitlines() if ln.startswith("robotsp ")]
