@@ -1,7 +1,7 @@
-"""Command line: ``robotsp solve`` (the whole pipeline) and ``robotsp tsp`` (Step 1 alone), JSON out;
-``robotsp viz`` (the animated solution as a static page and a still); ``robotsp check`` (an independent
-verdict on a solution and its trajectory). The cell is ``--cell`` (a file or a shipped cell), else the
-default cell with the arm of the robot options.
+"""Command line: ``robotsp solve`` (the whole pipeline) and ``robotsp tsp`` (Step 1 alone), a short summary on
+stdout and the JSON where asked (``--out FILE``, ``--out -``); ``robotsp viz`` (a saved solution as a static
+page and a still); ``robotsp check`` (an independent verdict on a solution and its trajectory). The cell is
+``--cell`` (a file or a shipped cell), else the default cell with the arm of the robot options.
 
 Exit codes: 0 = a complete answer; 1 = incomplete (legs not planned, a method stopped without an answer,
 an output that could not be made) unless ``--allow-incomplete``; 2 = bad input. Every failure prints one
@@ -21,6 +21,8 @@ from .errors import InputError, RobotspError
 EXIT_COMPLETE, EXIT_INCOMPLETE, EXIT_BAD_INPUT = 0, 1, 2
 #: largest trajectory sampling step (s) and animation frame rate (1/s)
 MAX_DT, MAX_FPS = 1.0, 240.0
+#: stages of Solution.stage_cpu that are Step 3 (planning and time parametrisation)
+STEP3_STAGES = ("plan", "timeparam")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -68,7 +70,7 @@ def check_options(args) -> None:
             number(v, f"--panel-offset {axis}")
     if getattr(args, "time_limit", None) is not None:
         positive(args.time_limit, "--time-limit (s)")
-    if args.command in ("solve", "viz"):
+    if args.command == "solve":
         number(args.step_size, "--step-size (degrees)", low=0.0, low_open=True, high=360.0)
     if args.command == "solve":
         if getattr(args, "rounds", None) is not None:
@@ -77,6 +79,7 @@ def check_options(args) -> None:
         number(args.dt, "--dt (s)", low=0.0, low_open=True, high=MAX_DT)
     if args.command == "viz":
         number(args.fps, "--fps", low=0.0, low_open=True, high=MAX_FPS)
+        number(args.at, "--at (fraction of the animation)", low=0.0, high=1.0)
 
 
 def _add_robot_options(p, help_text: str = "the arm") -> None:
@@ -166,15 +169,48 @@ def _json(payload: dict) -> str:
     return json.dumps(payload, indent=1) + "\n"
 
 
-def _emit(outputs: dict, out: str | None, payload: dict) -> None:
-    """Write the JSON to ``out`` (with the other outputs, all or nothing) or print it."""
+def _emit(outputs: dict, out: str | None, payload: dict) -> list[str]:
+    """Write the JSON to ``out`` (``-``: stdout) with the other outputs, all or nothing; the files written."""
     from .files import write_all
 
-    if out:
+    if out and out != "-":
         outputs = {Path(out): _json(payload), **outputs}
     write_all(outputs)
-    if not out:
+    if out == "-":
         sys.stdout.write(_json(payload))
+    return [str(p) for p in outputs]
+
+
+def _say(args, lines: list[str]) -> None:
+    """The summary for people: on stdout, or on stderr when stdout carries the JSON (``--out -``)."""
+    if not args.quiet:
+        stream = sys.stderr if args.out == "-" else sys.stdout
+        stream.write("".join(f"{ln}\n" for ln in lines))
+
+
+def _files_line(files: list[str]) -> str:
+    return f"files           {', '.join(files) if files else 'none (--out FILE.json writes the JSON)'}"
+
+
+def solve_summary(sol, files: list[str]) -> list[str]:
+    """At most 6 lines: targets, C-space cost, execution time, CPU time (Steps 1-2 and 3), files written."""
+    n = 0 if sol.order is None else len(sol.order)
+    step = "" if sol.step_size is None else f", step {np.degrees(sol.step_size):g}°"
+    lines = [f"{sol.method}: {n} targets visited, {sol.status.value}{step}"]
+    if sol.skipped:
+        lines[0] += f", {len(sol.skipped)} unreachable skipped"
+    cost = "n/a" if not np.isfinite(sol.cspace_cost) else f"{sol.cspace_cost:.4f}"
+    lines.append(f"C-space cost    {cost} ({sol.metric})")
+    if sol.execution_time is not None:
+        lines.append(f"execution time  {sol.execution_time:.2f} s")
+    else:
+        why = "Step 3 not run (--no-plan)" if sol.legs is None else f"{len(sol.failures)} leg(s) not planned"
+        lines.append(f"execution time  n/a: {why}")
+    step3 = sum(v for k, v in sol.stage_cpu.items() if k in STEP3_STAGES)
+    steps12 = sol.cpu_time - step3
+    lines.append(f"CPU             {sol.cpu_time:.2f} s (Steps 1-2 {steps12:.2f} s, Step 3 {step3:.2f} s)")
+    lines.append(_files_line(files))
+    return lines
 
 
 def cmd_tsp(args) -> int:
@@ -191,7 +227,7 @@ def cmd_tsp(args) -> int:
     tour = solve_tsp(pts, solver=args.solver, start=0, seed=args.seed, time_limit=args.time_limit)
     nodes = np.asarray(tour.tour, int)
     visit = tasks.indices[nodes] if args.no_home else tasks.indices[nodes[1:] - 1]
-    _emit(
+    files = _emit(
         {},
         args.out,
         {
@@ -205,6 +241,15 @@ def cmd_tsp(args) -> int:
             "cpu_time": tour.cpu_time,
         },
     )
+    proof = "optimal" if tour.optimal else "no optimality proof"
+    if not tour.optimal and tour.gap is not None and np.isfinite(tour.gap):
+        proof = f"within {100 * tour.gap:.2f} % of optimal"
+    start = "" if args.no_home else " and home"
+    _say(args, [
+        f"{tour.solver}: tour of {len(visit)} targets{start}, {tour.cost:.4f} m ({proof})",
+        f"CPU             {tour.cpu_time:.2f} s",
+        _files_line(files),
+    ])  # fmt: skip
     return EXIT_COMPLETE
 
 
@@ -230,7 +275,7 @@ def cmd_solve(args) -> int:
         raise InputError("--trajectory needs Step 3: drop --no-plan")
     outputs = {}
     for opt in ("out", "trajectory", "html"):
-        if getattr(args, opt):
+        if getattr(args, opt) not in (None, "-"):
             from .files import check_writable
 
             check_writable(getattr(args, opt))
@@ -249,15 +294,16 @@ def cmd_solve(args) -> int:
     if not args.no_plan:
         from .execution import execute
 
-        sol = execute(sol, robot, seed=args.seed, time_limit=args.plan_time)
+        sol = execute(sol, robot, seed=args.seed, time_limit=args.plan_time, progress=_progress(args))
         if args.trajectory and sol.complete:
             outputs[Path(args.trajectory)] = sol.trajectory_csv(args.dt)
     if args.html:
         from . import viz
 
         outputs[Path(args.html)] = viz.page(sol, robot, tasks)
-    _emit(outputs, args.out, sol.to_dict())
-    code = _report(sol, args)
+    files = _emit(outputs, args.out, sol.to_dict())
+    _say(args, solve_summary(sol, files))
+    code = _report(sol, args, tasks, robot)
     if args.show:
         from . import viz
 
@@ -265,9 +311,13 @@ def cmd_solve(args) -> int:
     return code
 
 
-def _report(sol, args) -> int:
-    """One line on stderr for an incomplete answer (and a summary when the JSON went to a file); the exit
-    code."""
+def _progress(args) -> bool:
+    """Progress bars (on stderr) for the long stages: on a terminal, unless --quiet."""
+    return not args.quiet and sys.stderr.isatty()
+
+
+def _report(sol, args, tasks, robot) -> int:
+    """One line on stderr for skipped targets and for an incomplete answer; the exit code."""
     problems = []
     if not sol.solved:
         problems.append(f"{sol.method} stopped without an answer")
@@ -279,21 +329,13 @@ def _report(sol, args) -> int:
     if problems and args.trajectory and not sol.complete:
         problems.append(f"no trajectory written to {args.trajectory}")
     if sol.skipped:
-        rows = list(sol.skipped)
-        print(
-            f"robotsp: warning: skipped {len(rows)} unreachable target(s), task file rows {rows[:10]}"
-            f"{' …' if len(rows) > 10 else ''}",
-            file=sys.stderr,
-        )
-    if args.out:
-        et = sol.execution_time
-        cost = "n/a" if not np.isfinite(sol.cspace_cost) else f"{sol.cspace_cost:.4f}"
-        n = 0 if sol.order is None else len(sol.order)
-        print(
-            f"{sol.method}: {n} targets, C-space cost {cost}, execution time "
-            f"{'n/a' if et is None else f'{et:.2f} s'}, CPU {sol.cpu_time:.2f} s -> {args.out}",
-            file=sys.stderr,
-        )
+        from .ik import candidates
+        from .reachability import describe
+
+        step = np.radians(args.step_size)
+        why = describe(tasks, robot, sol.skipped, lambda t: candidates(t, robot, step))
+        skipped = f"{len(sol.skipped)} unreachable target(s): {why}"
+        print(f"robotsp: warning: skipped {skipped}", file=sys.stderr)
     if not problems:
         return EXIT_COMPLETE
     print(
@@ -304,28 +346,43 @@ def _report(sol, args) -> int:
 
 
 def cmd_viz(args) -> int:
-    from . import viz
-    from .execution import execute
-    from .files import check_writable, write_all
-    from .methods import solve
+    """Draw a saved solution (its trajectory when given, else a stand-in motion): page, still or both."""
+    import tempfile
 
-    for path in (args.html, args.png):
-        if path:
+    from . import viz
+    from .check import read_solution, read_trajectory
+    from .files import check_writable, write_all
+    from .saved import saved_solution, trajectory_samples
+
+    if args.html is None and args.png is None:
+        raise InputError("robotsp viz: give --html [FILE] and/or --png [FILE] (what to write)")
+    stem = Path(args.solution).with_suffix("")
+    html_path = None if args.html is None else Path(args.html or f"{stem}.html")
+    png_path = None if args.png is None else Path(args.png or f"{stem}.png")
+    for path in (html_path, png_path):
+        if path is not None:
             check_writable(path)
     cell = _cell(args)
-    tasks = _load(args, cell)
-    robot = cell.robot
-    sol = execute(
-        solve(tasks, robot, step_size=np.radians(args.step_size), seed=args.seed), robot, seed=args.seed
-    )
-    html = viz.page(sol, robot, tasks, fps=args.fps)
-    write_all({Path(args.html): html})
-    motion = "trajectories" if sol.complete else "stand-in motion"
-    print(f"{args.html} ({len(html) / 1e6:.1f} MB, {len(sol.order)} targets, {motion})", file=sys.stderr)
-    if args.png:
-        from .screenshot import screenshot
+    sol, tasks = saved_solution(read_solution(args.solution), cell.robot, args.solution)
+    samples = None
+    if args.trajectory:
+        samples = trajectory_samples(read_trajectory(args.trajectory), sol, args.trajectory)
+    html = viz.page(sol, cell.robot, tasks, fps=args.fps, samples=samples)
+    motion = "its trajectory" if samples is not None else "a stand-in motion (no --trajectory)"
+    lines = [f"{sol.method}: {len(sol.order)} targets, {cell.robot.name}, animating {motion}"]
+    with tempfile.TemporaryDirectory(prefix="robotsp-viz-") as tmp:
+        page_path = html_path or Path(tmp) / "page.html"
+        write_all({page_path: html})
+        if html_path is not None:
+            size = f"{len(html) / 1e6:.1f} MB"
+            lines.append(f"page            {html_path} ({size}; opens offline in a browser)")
+        if png_path is not None:
+            from .screenshot import screenshot
 
-        print(screenshot(args.html, args.png), file=sys.stderr)
+            screenshot(page_path, png_path, at=args.at)
+            lines.append(f"still           {png_path}")
+    if not args.quiet:
+        sys.stdout.write("".join(f"{ln}\n" for ln in lines))
     return EXIT_COMPLETE
 
 
@@ -362,7 +419,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_robot_options(s)
     s.add_argument("--method", default="robotsp", help=f"one of {', '.join(METHODS.names())}")
     s.add_argument(
-        "--step-size", type=float, default=45.0, metavar="DEG", help="free-DoF discretisation step"
+        "--step-size",
+        type=float,
+        default=45.0,
+        metavar="DEG",
+        help="free-DoF discretisation step, in degrees (robotsp.solve's step_size is in radians)",
     )
     s.add_argument(
         "--tsp",
@@ -395,7 +456,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--plan-time", type=float, default=2.0, metavar="S", help="planning budget per leg (s)")
     s.add_argument("--trajectory", metavar="CSV", help="write the sampled trajectory here")
     s.add_argument("--dt", type=float, default=0.005, help="trajectory sampling step (s)")
-    s.add_argument("--out", metavar="FILE.json", help="write the JSON here instead of stdout")
+    s.add_argument("--out", metavar="FILE.json", help="write the solution's JSON here (- for stdout)")
+    s.add_argument("--quiet", action="store_true", help="print no summary and no progress")
     s.add_argument(
         "--allow-incomplete",
         action="store_true",
@@ -417,20 +479,25 @@ def build_parser() -> argparse.ArgumentParser:
         "--no-home", action="store_true", help="tour over the targets only (as the paper's Fig. 3)"
     )
     t.add_argument("--time-limit", type=float, default=None, help="time limit for the exact solver (s)")
-    t.add_argument("--out", metavar="FILE.json", help="write the JSON here instead of stdout")
+    t.add_argument("--out", metavar="FILE.json", help="write the tour's JSON here (- for stdout)")
+    t.add_argument("--quiet", action="store_true", help="print no summary")
     t.set_defaults(func=cmd_tsp)
 
     v = sub.add_parser(
-        "viz", help="solve (Steps 1-3), write the animated solution as a static page and a still"
+        "viz",
+        help="draw a saved solution as a self-contained page and/or a still (no solving)",
+        description="Draw a solution saved by `robotsp solve --out` as a self-contained animated page "
+        "(--html) and a still of it (--png, headless Chromium: make chromium), without solving again. "
+        "Without a FILE, each goes next to the solution (SOLUTION.html, SOLUTION.png).",
     )
-    _add_task_options(v)
-    _add_robot_options(v)
-    v.add_argument(
-        "--step-size", type=float, default=45.0, metavar="DEG", help="free-DoF discretisation step"
-    )
-    v.add_argument("--html", required=True, metavar="FILE", help="the self-contained HTML page to write")
-    v.add_argument("--png", metavar="FILE", help="a still of the page to write (headless Chromium)")
+    v.add_argument("solution", metavar="SOLUTION.json", help="the solution (robotsp solve --out)")
+    v.add_argument("--trajectory", metavar="CSV", help="its trajectory to animate (solve --trajectory)")
+    _add_robot_options(v, "the arm the solution was made for")
+    v.add_argument("--html", nargs="?", const="", metavar="FILE", help="write the page (or SOLUTION.html)")
+    v.add_argument("--png", nargs="?", const="", metavar="FILE", help="write a still (default SOLUTION.png)")
+    v.add_argument("--at", type=float, default=0.5, help="the still's moment, as a fraction of the animation")
     v.add_argument("--fps", type=float, default=30.0, help="animation frame rate")
+    v.add_argument("--quiet", action="store_true", help="print nothing but errors")
     v.set_defaults(func=cmd_viz)
 
     c = sub.add_parser(
