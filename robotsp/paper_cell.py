@@ -225,3 +225,13 @@ def cell_mapping(root: Path | None = None) -> dict:
         "clearance": 0.0,
         "contact_margin": 0.0,
     }
+
+
+def makita_drill(root: Path | None = None):
+    """The paper's tool as a robotsp Tool: the Makita drill, its couplings and the Ensenso camera on the
+    flange, the TCP at the drill tip, angle 0 of the free DoF OpenRAVE's for the panel's holes."""
+    from .tools import Tool
+
+    tcp = tcp_pose(root)
+    _, directions = holes(root)
+    return Tool("makita_drill", tcp, tuple(tool_shapes(root)), reference_angle(directions[0], tcp))

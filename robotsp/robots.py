@@ -14,7 +14,8 @@ import numpy as np
 
 from .paths import data_dir, example_robot_data_share
 from .registry import Registry
-from .tools import Tool, pistol_drill, side_drill
+from . import paper_cell
+from .tools import Tool, side_drill
 
 #: The paper's experimental joint limits (its Denso VS060 runs), the default for every 6-DoF arm.
 PAPER_VELOCITY = (1.0, 0.7, 0.7, 1.0, 0.7, 1.57)  # rad/s
@@ -140,14 +141,14 @@ DENSO_VS060 = RobotDescription(
     packages=(("denso_robot_descriptions/vs060_description", "robots/denso_vs060"),),
     base_frame="base_link",
     flange="J6",
-    home=(0.0, -0.2286, 1.7323, 0.0, 1.8997, 3.1416),
-    tool=pistol_drill(),
+    home=tuple(np.radians(paper_cell.HOME_DEG)),
+    tool=paper_cell.makita_drill(),
     # the forearm's hull (a fork's) touches the flange for |q5| > 100°; their meshes stay >= 8 mm apart
     # over the whole q5 range and every q6 (tests/test_collision_geometry.py)
     disabled_pairs=(("J4", "J6"),),
     standing_links=("base_link", "J1"),
     convex=True,
-    summary="Denso VS060 (DENSO WAVE's description, vendored; the paper's arm), pistol-grip hand drill",
+    summary="Denso VS060 (DENSO WAVE's description, vendored; the paper's arm), the paper's Makita drill",
     display_name="Denso VS060",
 )
 
