@@ -55,6 +55,12 @@ def _add_task_options(p):
     g = p.add_mutually_exclusive_group()
     g.add_argument("--first", type=_positive_int, metavar="N", help="only the first N targets of the file")
     g.add_argument("--sample", type=_positive_int, metavar="N", help="N targets drawn at random (see --seed)")
+    g.add_argument(
+        "--paper-subset",
+        type=_positive_int,
+        metavar="N",
+        help="the paper's own random subset of N of the 245 holes (N = 25, 50, 100, 150, 200, 245)",
+    )
     p.add_argument("--seed", type=int, default=0, help="random seed (target sample, solvers, planners)")
 
 
@@ -162,6 +168,15 @@ def _load(args, cell):
         tasks = tasks.first(args.first)
     elif args.sample:
         tasks = tasks.sample(args.sample, args.seed)
+    elif args.paper_subset:
+        from .paper import SIZES, subset
+
+        if len(tasks) != SIZES[-1]:
+            raise InputError(
+                f"--paper-subset: the paper's subsets are of its {SIZES[-1]} holes; the task file has "
+                f"{len(tasks)} targets"
+            )
+        tasks = tasks.subset(subset(args.paper_subset))
     return tasks
 
 

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
+from . import paper_cell
 from .paths import data_dir, example_robot_data_share
 from .registry import Registry
-from . import paper_cell
 from .tools import Tool, side_drill
 
 #: The paper's experimental joint limits (its Denso VS060 runs), the default for every 6-DoF arm.

@@ -240,3 +240,15 @@ def test_solve_show_serves_the_planned_solution(monkeypatch, tmp_path):
     (planned, tasks, kw), (unplanned, _, kw2) = calls
     assert planned.complete and kw["block"] is True and len(tasks) == 3
     assert unplanned.legs is None and kw2["block"] is True
+
+
+def test_paper_subset_visits_the_authors_holes(tmp_path):
+    """--paper-subset 25 visits exactly the paper's 25-hole subset (the file's rows); a size the paper did not
+    use is one line and exit 2."""
+    from robotsp import paper
+
+    out = tmp_path / "s.json"
+    assert main(["solve", "--paper-subset", "25", "--no-plan", "--out", str(out)]) == 0
+    assert sorted(json.loads(out.read_text())["order"]) == sorted(paper.subset(25).tolist())
+    r = run_cli("solve", "--paper-subset", "30", "--no-plan")
+    assert r.returncode == 2 and "one of 25, 50" in r.stderr and len(r.stderr.strip().splitlines()) == 1
