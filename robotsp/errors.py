@@ -1,5 +1,7 @@
 """The one exception hierarchy: everything a user can cause, and work robotsp could not finish."""
 
+import reprlib
+
 
 class RobotspError(Exception):
     """Base class of every error robotsp raises on purpose; the CLI prints its message as one line."""
@@ -31,3 +33,20 @@ class SolverError(RobotspError, RuntimeError):
 
 class IncompleteError(RobotspError):
     """The result asked for does not exist because the solution is incomplete (e.g. no trajectory)."""
+
+
+class OutputError(RobotspError, OSError):
+    """An output file could not be made (the message names the output, not a temporary file)."""
+
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict = 2, 6, 6, 4
+_REPR.maxstring, _REPR.maxother, _REPR.maxlong = 60, 60, 40
+
+
+def shown(value) -> str:
+    """``repr(value)`` cut to a few dozen characters: an error message never formats an unbounded value."""
+    try:
+        return _REPR.repr(value)
+    except Exception:  # a value whose repr fails still gets a message
+        return f"<{type(value).__name__}>"

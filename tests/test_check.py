@@ -56,7 +56,7 @@ def test_a_good_trajectory_passes(good, cell):
     assert rep.targets_reached == rep.targets == 5
     assert rep.duration == pytest.approx(good.execution_time, abs=1e-6)
     assert 0 < rep.clearance < np.inf and rep.clearance_pair[1].startswith("obstacle:")
-    assert s.t_resolution == s.q_resolution == 5e-7
+    assert s.t_resolution == 5e-7 and (s.q_resolution == 5e-7).all()
 
 
 def test_unrounded_samples_pass_with_no_allowance(good, cell):
@@ -244,7 +244,7 @@ def _corrupt(csv: str, line: int) -> str:
         (lambda d, c: ({**d, "status": "sequenced"}, c), "not complete"),
         (lambda d, c: ({k: v for k, v in d.items() if k != "targets"}, c), "no 'targets' record"),
         (lambda d, c: (d, c.replace("q6,", "q6,q7,")), "trajectory file"),
-        (lambda d, c: (d, _corrupt(c, 2)), "line 3: field t is not a number: 'oops'"),
+        (lambda d, c: (d, _corrupt(c, 2)), "line 3: field t is not a plain decimal number: 'oops'"),
         (lambda d, c: (d, "t,q1,segment\n0,0,0\n"), "has 1 joints"),
     ],
 )

@@ -1,0 +1,204 @@
+"""The collision model of the checker: python-fcl bodies of the robot's links (from the URDF's own
+``<collision>`` elements), its tool and the obstacles, the pairs to check, and forward kinematics of a
+Pinocchio model loaded afresh from the URDF."""
+
+from __future__ import annotations
+
+import fcl
+import numpy as np
+import pinocchio as pin
+
+from ..errors import InputError
+from .geometry import Body, Groups, Urdf, geometry, srdf_pairs, tf
+
+
+class FclModel:
+    """The robot (from its URDF), its tool and the obstacles (the robot's, or ``obstacles``: Shapes in the
+    world) as python-fcl objects, with the pairs to check derived independently of the planner; link poses
+    from Pinocchio's forward kinematics of a model loaded afresh, placed at the robot's base."""
+
+    def __init__(self, robot, obstacles=None):
+        desc = robot.description
+        urdf = Urdf(desc.urdf_path, desc.package_map, desc.package_dirs)  # validated before Pinocchio
+        model = pin.buildModelFromUrdf(str(desc.urdf_path))
+        if desc.removed_joints:
+            ids = [model.getJointId(j) for j in desc.removed_joints]
+            model = pin.buildReducedModel(model, ids, pin.neutral(model))
+        if list(model.names) != list(robot.model.names):
+            raise InputError(
+                f"robot {robot.name}: the URDF's joints {list(model.names)[1:]} are not the robot's"
+            )
+        self.model, self.data = model, model.createData()
+        self.base = np.asarray(robot.base, float)
+        self.joint_names = [model.names[j] for j in range(1, model.njoints)]
+        self.lower = np.array([urdf.joints[n][3] for n in self.joint_names])
+        self.upper = np.array([urdf.joints[n][4] for n in self.joint_names])
+        groups = Groups(urdf.collisions)
+        for name, (jtype, parent, child, _, _) in urdf.joints.items():
+            if jtype == "fixed" or name in desc.removed_joints:
+                groups.union(parent, child)
+        flange_link = (
+            desc.flange if desc.flange in urdf.collisions else urdf.joints.get(desc.flange, (0, 0, None))[2]
+        )
+        if flange_link is None:
+            raise InputError(
+                f"robot {robot.name}: flange {desc.flange!r} is neither a link nor a joint of the URDF"
+            )
+        self.flange = model.getFrameId(desc.flange)
+        self.tcp = np.asarray(robot.tool.tcp, float)
+        self.bodies = self._bodies(robot, urdf, groups, obstacles)
+        skip = {frozenset((groups.find(p), groups.find(c))) for t, p, c, _, _ in urdf.joints.values()}
+        skip |= {frozenset((groups.find(a), groups.find(b))) for a, b in srdf_pairs(desc.srdf_path)
+                 if a in urdf.collisions and b in urdf.collisions}  # fmt: skip
+        skip.add(frozenset(("tool", groups.find(flange_link))))
+        self._pairs(skip, np.asarray(robot.home, float))
+
+    def _bodies(self, robot, urdf: Urdf, groups: Groups, obstacles) -> list[Body]:
+        """Every collision body: the links' collision elements, the tool's shapes, the obstacles."""
+        desc, model = robot.description, self.model
+        bodies = []
+        for link, elements in urdf.collisions.items():
+            if any(link.startswith(p) for p in desc.removed_geometries):
+                continue
+            frame = model.getFrameId(link, pin.FrameType.BODY)
+            if frame >= model.nframes:
+                raise InputError(f"robot {robot.name}: link {link!r} of the URDF is not in its model")
+            for k, (kind, size, mesh, scale, origin) in enumerate(elements):
+                geom, c, h = geometry(kind, size, mesh, scale)
+                name = link if len(elements) == 1 else f"{link}#{k}"
+                bodies.append(Body(name, groups.find(link), frame, origin, fcl.CollisionObject(geom), c, h))
+        for s in robot.tool.shapes:
+            geom, c, h = geometry(s.kind.value, s.size, s.mesh, s.scale, s.exact)
+            bodies.append(
+                Body(f"tool:{s.name}", "tool", self.flange, s.pose, fcl.CollisionObject(geom), c, h)
+            )
+        for s in robot.obstacles if obstacles is None else obstacles:
+            geom, c, h = geometry(s.kind.value, s.size, s.mesh, s.scale, s.exact)
+            obj = fcl.CollisionObject(geom, tf(s.pose))
+            bodies.append(Body(f"obstacle:{s.name}", f"obstacle:{s.name}", -1, s.pose, obj, c, h))
+        return bodies
+
+    def _pairs(self, skip: set, home: np.ndarray) -> None:
+        """The pairs to check: bodies of different rigid groups, not both fixed in the world, not exempt
+        (``skip``: pairs of groups) and not already touching at the home configuration."""
+        bodies = self.bodies
+        pairs, exempt = [], []
+        for i, a in enumerate(bodies):
+            for j in range(i + 1, len(bodies)):
+                b = bodies[j]
+                if a.group == b.group or (a.frame < 0 and b.frame < 0):
+                    continue
+                (exempt if frozenset((a.group, b.group)) in skip else pairs).append((i, j))
+        poses = self.poses(home[None])[0]
+        touching = [(i, j) for i, j in pairs if self._collide(poses, i, j)]
+        self.touching_at_home = [(bodies[i].name, bodies[j].name) for i, j in touching]
+        pairs = [p for p in pairs if p not in set(touching)]
+        self.pairs = np.array(pairs, dtype=int).reshape(-1, 2)
+        self.exempt = tuple((bodies[i].name, bodies[j].name) for i, j in exempt) + tuple(
+            self.touching_at_home
+        )
+        self.obstacle_pairs = np.array(
+            [k for k, (i, j) in enumerate(self.pairs) if bodies[i].frame < 0 or bodies[j].frame < 0],
+            dtype=int,
+        )
+
+    # ----------------------------------------------------------------------- kinematics
+    def frame_poses(self, Q, frames) -> np.ndarray:
+        """(N, len(frames), 4, 4) world poses of model frames at configurations Q."""
+        m, d = self.model, self.data
+        out = np.empty((len(Q), len(frames), 4, 4))
+        for n, q in enumerate(np.asarray(Q, float)):
+            pin.forwardKinematics(m, d, q)
+            for k, f in enumerate(frames):
+                out[n, k] = pin.updateFramePlacement(m, d, f).homogeneous
+        return self.base @ out
+
+    def poses(self, Q) -> np.ndarray:
+        """(N, B, 4, 4) world poses of every body at configurations Q."""
+        frames = sorted({b.frame for b in self.bodies if b.frame >= 0})
+        F = self.frame_poses(Q, frames)
+        index = {f: k for k, f in enumerate(frames)}
+        out = np.empty((len(F), len(self.bodies), 4, 4))
+        for k, b in enumerate(self.bodies):
+            out[:, k] = b.offset if b.frame < 0 else F[:, index[b.frame]] @ b.offset
+        return out
+
+    def tcp_poses(self, Q) -> np.ndarray:
+        """(N, 4, 4) world poses of the TCP."""
+        return self.frame_poses(Q, [self.flange])[:, 0] @ self.tcp
+
+    def joint_origins(self, q) -> np.ndarray:
+        """(dof, 3) world positions of the joint frames' origins at q."""
+        pin.forwardKinematics(self.model, self.data, np.asarray(q, float))
+        P = np.array([self.data.oMi[j].translation for j in range(1, self.model.njoints)])
+        return P @ self.base[:3, :3].T + self.base[:3, 3]
+
+    # ----------------------------------------------------------------------- collision and distance
+    def _place(self, poses: np.ndarray, i: int) -> fcl.CollisionObject:
+        b = self.bodies[i]
+        if b.frame >= 0:
+            b.obj.setTransform(tf(poses[i]))
+        return b.obj
+
+    def _collide(self, poses, i, j) -> bool:
+        return (
+            fcl.collide(
+                self._place(poses, i), self._place(poses, j), fcl.CollisionRequest(), fcl.CollisionResult()
+            )
+            > 0
+        )
+
+    def _boxes(self, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World AABBs (centres, half extents), each (N, B, 3), of the bodies at poses P (N, B, 4, 4)."""
+        c = np.stack([b.center for b in self.bodies])
+        h = np.stack([b.half for b in self.bodies])
+        R = P[..., :3, :3]
+        return np.einsum("nbij,bj->nbi", R, c) + P[..., :3, 3], np.einsum("nbij,bj->nbi", np.abs(R), h)
+
+    def _gaps(self, P: np.ndarray, pairs: np.ndarray) -> np.ndarray:
+        """(N, len(pairs)) distance between the world AABBs of each pair (0 where they overlap): a lower
+        bound on the bodies' distance."""
+        c, h = self._boxes(P)
+        i, j = pairs[:, 0], pairs[:, 1]
+        gap = np.abs(c[:, i] - c[:, j]) - h[:, i] - h[:, j]
+        return np.linalg.norm(np.maximum(gap, 0.0), axis=-1)
+
+    def collisions(self, P: np.ndarray) -> list[tuple[int, int]]:
+        """(sample, pair) of every pair in collision at the body poses P (N, B, 4, 4)."""
+        if not len(self.pairs):
+            return []
+        near = np.argwhere(self._gaps(P, self.pairs) <= 1e-9)
+        return [(int(n), int(k)) for n, k in near if self._collide(P[n], *self.pairs[k])]
+
+    def in_collision(self, q) -> bool:
+        """True where configuration q collides (any checked pair)."""
+        return bool(self.collisions(self.poses(np.asarray(q, float)[None])))
+
+    def clearance(self, P: np.ndarray, skip=()) -> tuple[float, int, int]:
+        """(distance, sample, pair) of the smallest distance between robot or tool and an obstacle over
+        the body poses P, (inf, -1, -1) without obstacles. Exact: pairs are measured in increasing order of
+        their bounding-box gap, a lower bound, until that bound exceeds the best distance found; colliding
+        (sample, pair) in ``skip`` count as 0."""
+        pairs = self.obstacle_pairs
+        if not len(pairs):
+            return np.inf, -1, -1
+        touching = [(n, k) for n, k in skip if k in set(pairs.tolist())]
+        if touching:
+            return 0.0, *touching[0]
+        lb = self._gaps(P, self.pairs[pairs])
+        best, where = np.inf, (-1, -1)
+        req = fcl.DistanceRequest()
+        for flat in np.argsort(lb, axis=None):
+            n, kk = np.unravel_index(flat, lb.shape)
+            if lb[n, kk] >= best:
+                break
+            i, j = self.pairs[pairs[kk]]
+            res = fcl.DistanceResult()
+            dist = fcl.distance(self._place(P[n], i), self._place(P[n], j), req, res)
+            if dist < best:
+                best, where = max(dist, 0.0), (int(n), int(pairs[kk]))
+        return best, *where
+
+    def pair_names(self, k: int) -> tuple[str, str]:
+        i, j = self.pairs[k]
+        return self.bodies[i].name, self.bodies[j].name
