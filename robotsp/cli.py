@@ -4,8 +4,12 @@ verdict on a solution and its trajectory). The cell is ``--cell`` (a file or a s
 default cell with the arm of the robot options.
 
 Exit codes: 0 = a complete answer; 1 = incomplete (legs not planned, a method stopped without an answer,
-an output that could not be made) unless ``--allow-incomplete``; 2 = bad input. Every failure prints one
-line on stderr."""
+an output that could not be made, out of memory) unless ``--allow-incomplete``; 2 = bad input; 130 =
+interrupted (Ctrl-C). Every failure prints one line on stderr.
+
+Outputs (``--out``, ``--trajectory``, ``--html``, ``--png``) must be non-empty paths, none the same file as
+an input or as another output (symlinks followed); an output that is a symlink is written through (the
+file it points to is replaced); files get the user's umask."""
 
 from __future__ import annotations
 
@@ -16,11 +20,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError, RobotspError
+from .errors import InputError, RobotspError, shown
 
 EXIT_COMPLETE, EXIT_INCOMPLETE, EXIT_BAD_INPUT = 0, 1, 2
+#: the shell's code for a run stopped by Ctrl-C (128 + SIGINT)
+EXIT_INTERRUPTED = 130
 #: largest trajectory sampling step (s) and animation frame rate (1/s)
 MAX_DT, MAX_FPS = 1.0, 240.0
+#: smallest trajectory sampling step (s): finer steps only multiply the samples
+MIN_DT = 1e-4
 
 
 class _Parser(argparse.ArgumentParser):
@@ -74,7 +82,7 @@ def check_options(args) -> None:
         if getattr(args, "rounds", None) is not None:
             integer(args.rounds, "--rounds", low=0)
         number(args.plan_time, "--plan-time (s per leg)", low=0.0, low_open=True, high=MAX_PLAN_TIME)
-        number(args.dt, "--dt (s)", low=0.0, low_open=True, high=MAX_DT)
+        number(args.dt, "--dt (s)", low=MIN_DT, high=MAX_DT)
     if args.command == "viz":
         number(args.fps, "--fps", low=0.0, low_open=True, high=MAX_FPS)
 
@@ -162,6 +170,15 @@ def _load(args, cell):
     return tasks
 
 
+def _check_outputs(args, options, cell) -> None:
+    """The outputs the options name: not empty, not an input (task, cell, URDF, SRDF file), not each other."""
+    from .files import check_outputs
+
+    desc = cell.robot.description
+    inputs = [getattr(args, "tasks", None), cell.path, desc.urdf_path, desc.srdf_path]
+    check_outputs({f"--{o}": getattr(args, o, None) for o in options}, inputs)
+
+
 def _json(payload: dict) -> str:
     return json.dumps(payload, indent=1) + "\n"
 
@@ -170,10 +187,10 @@ def _emit(outputs: dict, out: str | None, payload: dict) -> None:
     """Write the JSON to ``out`` (with the other outputs, all or nothing) or print it."""
     from .files import write_all
 
-    if out:
+    if out is not None:
         outputs = {Path(out): _json(payload), **outputs}
     write_all(outputs)
-    if not out:
+    if out is None:
         sys.stdout.write(_json(payload))
 
 
@@ -182,6 +199,7 @@ def cmd_tsp(args) -> int:
 
     TSP_SOLVERS.get(args.solver)
     cell = _cell(args)
+    _check_outputs(args, ("out",), cell)
     robot = cell.robot
     tasks = _load(args, cell)
     if args.no_home:
@@ -229,12 +247,8 @@ def cmd_solve(args) -> int:
     if args.no_plan and args.trajectory:
         raise InputError("--trajectory needs Step 3: drop --no-plan")
     outputs = {}
-    for opt in ("out", "trajectory", "html"):
-        if getattr(args, opt):
-            from .files import check_writable
-
-            check_writable(getattr(args, opt))
     cell = _cell(args)
+    _check_outputs(args, ("out", "trajectory", "html"), cell)
     tasks = _load(args, cell)
     robot = cell.robot
     sol = solve(
@@ -306,13 +320,11 @@ def _report(sol, args) -> int:
 def cmd_viz(args) -> int:
     from . import viz
     from .execution import execute
-    from .files import check_writable, write_all
+    from .files import write_all
     from .methods import solve
 
-    for path in (args.html, args.png):
-        if path:
-            check_writable(path)
     cell = _cell(args)
+    _check_outputs(args, ("html", "png"), cell)
     tasks = _load(args, cell)
     robot = cell.robot
     sol = execute(
@@ -448,6 +460,27 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    try:
+        return _run(argv)
+    except KeyboardInterrupt:
+        print("robotsp: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        return EXIT_COMPLETE
+    except RecursionError:
+        print("robotsp: error: an input is nested too deeply to read", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OverflowError as e:
+        print(f"robotsp: error: a number of the input is too large: {shown(str(e))}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except MemoryError:
+        print(
+            "robotsp: error: out of memory; try a coarser --step-size, --dt or fewer targets", file=sys.stderr
+        )
+        return EXIT_INCOMPLETE
+
+
+def _run(argv) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if getattr(args, "robot", None) == "help":

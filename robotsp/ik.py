@@ -26,12 +26,16 @@ def check_candidate_budget(n_angles: int, solutions_per_pose: int, step: float) 
         )
 
 
-def free_dof_angles(step: float) -> np.ndarray:
-    """Angles 0, step, 2·step, … below 2π of the rotation about the drilling axis."""
+def free_dof_count(step: float) -> int:
+    """How many free-DoF angles a step makes (counted, nothing allocated: the budget is checked first)."""
     if not np.isfinite(step) or step <= 0 or step > 2 * np.pi + 1e-12:
         raise InputError(f"step size must be in (0, 360] degrees, got {np.degrees(step):g}")
-    n = int(np.ceil(2 * np.pi / step - 1e-9))
-    return step * np.arange(n)
+    return int(np.ceil(2 * np.pi / step - 1e-9))
+
+
+def free_dof_angles(step: float) -> np.ndarray:
+    """Angles 0, step, 2·step, … below 2π of the rotation about the drilling axis."""
+    return step * np.arange(free_dof_count(step))
 
 
 def target_frames(tool_positions, directions, angles) -> np.ndarray:
@@ -138,7 +142,7 @@ def compute_layers(
     candidates (a progress bar for several batches unless ``progress`` is False); targets with fixed
     orientations have one pose each (angle 0). A target left with none is an UnreachableError unless
     ``skip_unreachable``."""
-    n_angles = 1 if tasks.orientations is not None else len(free_dof_angles(step))
+    n_angles = 1 if tasks.orientations is not None else free_dof_count(step)
     solutions = robot.ik(step).max_solutions
     check_candidate_budget(n_angles, solutions, step)
     batch = max(1, min(CHUNK, BATCH_CANDIDATES // (n_angles * solutions)))
@@ -188,11 +192,11 @@ def _layers(tasks, robot, step: float = np.pi / 4, *, skip_unreachable: bool = F
     """Every analytic IK solution (2π copies within the limits included) of every free-DoF angle of every
     target, minus those in collision. A target left with none is an UnreachableError unless
     ``skip_unreachable``."""
-    angles = free_dof_angles(step)
-    if tasks.orientations is not None:
-        angles = angles[:1]
     ik = robot.ik(step)
-    check_candidate_budget(len(angles), ik.max_solutions, step)
+    check_candidate_budget(
+        1 if tasks.orientations is not None else free_dof_count(step), ik.max_solutions, step
+    )
+    angles = free_dof_angles(step)[: 1 if tasks.orientations is not None else None]
     worker = robot.worker() if worker is None else worker
     if tasks.orientations is None:
         tips = sweep_frames(robot, tasks.tool_positions, tasks.directions, angles)
