@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .errors import InputError
+from .errors import InputError, shown
 from .files import read_text
 from .ik import sweep_frames
 from .paths import data_dir
@@ -54,6 +54,10 @@ _POSE_KEYS = ("xyz", "rpy", "quat")
 _KINDS = tuple(k.value for k in ShapeKind)
 _SHAPE_KEYS = ("name", *_KINDS, "scale", "exact", *_POSE_KEYS)
 _NAME = re.compile(r"[A-Za-z0-9_.\-]+")
+#: the largest magnitude of any number in a cell file (m, rad, m/s …): larger ones are typing errors
+MAX_MAGNITUDE = 1e6
+#: the deepest nesting of a cell file (it needs 4 levels)
+MAX_DEPTH = 20
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,7 +83,7 @@ class Cell:
         object.__setattr__(self, "standoff", number(self.standoff, f"{what}: standoff (m)", low=0.0))
         object.__setattr__(self, "clearance", number(self.clearance, f"{what}: clearance (m)", low=0.0))
         if not isinstance(self.free_dof, bool):
-            raise InputError(f"{what}: free_dof must be true or false, got {self.free_dof!r}")
+            raise InputError(f"{what}: free_dof must be true or false, got {shown(self.free_dof)}")
         obstacles = self.robot.obstacles if self.obstacles is None else tuple(self.obstacles)
         object.__setattr__(self, "obstacles", obstacles)
 
@@ -111,7 +115,7 @@ def cell_path(cell) -> Path:
     if shipped.is_file():
         return shipped
     raise InputError(
-        f"cell {cell!r}: no such file, nor a shipped cell (shipped: {', '.join(shipped_cells())})"
+        f"cell {shown(cell)}: no such file, nor a shipped cell (shipped: {', '.join(shipped_cells())})"
     )
 
 
@@ -179,7 +183,9 @@ def grown(shape: Shape, margin: float) -> Shape:
     if shape.kind is ShapeKind.CYLINDER:
         return Shape(shape.name, shape.kind, (shape.size[0] + r, shape.size[1] + 2 * r), shape.pose)
     if shape.exact:
-        raise InputError(f"shape {shape.name!r}: an exact mesh cannot be grown by a clearance; drop exact")
+        raise InputError(
+            f"shape {shown(shape.name)}: an exact mesh cannot be grown by a clearance; drop exact"
+        )
     return GrownMesh(shape.name, shape.kind, (), shape.pose, shape.mesh, shape.scale, False, r)
 
 
@@ -232,15 +238,31 @@ def _root_links(urdf: Path) -> tuple[str, ...]:
     """The URDF's links fixed to its root (they cannot move: a floor under them touches them by design)."""
     import pinocchio as pin
 
-    try:
-        model = pin.buildModelFromUrdf(str(urdf))
-    except (ValueError, RuntimeError) as e:
-        raise InputError(f"robot.urdf: cannot load {urdf}: {str(e).splitlines()[0]}") from None
+    from .urdf import load_urdf
+
+    model, _ = load_urdf(urdf, geometry=None, name="robot.urdf")
     return tuple(f.name for f in model.frames if f.parentJoint == 0 and f.type == pin.FrameType.BODY)
 
 
 class _Loader(yaml.SafeLoader):
-    """YAML that refuses duplicate keys and reads 1e-3 as a number (as YAML 1.2 does)."""
+    """YAML that refuses duplicate keys, aliases (``*name``: no alias bomb can expand) and nesting deeper
+    than MAX_DEPTH, and reads 1e-3 as a number (as YAML 1.2 does)."""
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.composer.ComposerError(
+                None, None, "aliases (*name) are not allowed in a cell file", event.start_mark
+            )
+        self._depth = getattr(self, "_depth", 0) + 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise yaml.composer.ComposerError(
+                    None, None, f"nested deeper than {MAX_DEPTH} levels", self.peek_event().start_mark
+                )
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
     def construct_mapping(self, node, deep=False):
         seen = set()
@@ -248,7 +270,7 @@ class _Loader(yaml.SafeLoader):
             key = self.construct_object(key_node, deep=True)
             if key in seen:
                 raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {key!r}", key_node.start_mark
+                    None, None, f"duplicate key {shown(key)}", key_node.start_mark
                 )
             seen.add(key)
         return super().construct_mapping(node, deep)
@@ -265,6 +287,8 @@ def _yaml(path: Path) -> dict:
     text = read_text(path, "cell file")
     try:
         data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
+    except RecursionError:
+        raise InputError(f"{path}: not valid YAML: nested too deeply") from None
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
@@ -288,7 +312,7 @@ def _read(path: Path) -> _Spec:
         standoff = _number(data.get("standoff", STANDOFF), "standoff", low=0.0)
         free_dof = data.get("free_dof", True)
         if not isinstance(free_dof, bool):
-            raise InputError(f"free_dof: expected true or false, got {free_dof!r}")
+            raise InputError(f"free_dof: expected true or false, got {shown(free_dof)}")
         clearance = _number(data.get("clearance", DEFAULT_CLEARANCE), "clearance", low=0.0)
         for k, s in enumerate(obstacles):
             if clearance and s.exact:
@@ -303,7 +327,7 @@ def _at(where: str, key) -> str:
 
 
 def _kind(v) -> str:
-    return {dict: "a mapping", list: "a list", str: "text", type(None): "nothing"}.get(type(v), repr(v))
+    return {dict: "a mapping", list: "a list", str: "text", type(None): "nothing"}.get(type(v), shown(v))
 
 
 def _keys(m, where: str, allowed, required=()) -> dict:
@@ -320,7 +344,9 @@ def _keys(m, where: str, allowed, required=()) -> dict:
 
 def _number(v, where: str, *, low: float | None = None, positive: bool = False) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise InputError(f"{where}: expected a number, got {v!r}")
+        raise InputError(f"{where}: expected a number, got {shown(v)}")
+    if not (isinstance(v, float) and not math.isfinite(v)) and not abs(v) < MAX_MAGNITUDE:
+        raise InputError(f"{where}: {shown(v)} is beyond ±{MAX_MAGNITUDE:g}")
     v = float(v)
     if not math.isfinite(v):
         raise InputError(f"{where}: not a finite number: {v}")
@@ -333,19 +359,19 @@ def _number(v, where: str, *, low: float | None = None, positive: bool = False) 
 
 def _numbers(v, where: str, n: int | None = None, *, positive: bool = False) -> tuple[float, ...]:
     if not isinstance(v, list) or (n is not None and len(v) != n):
-        raise InputError(f"{where}: expected {'a list of' if n is None else n} numbers, got {v!r}")
+        raise InputError(f"{where}: expected {'a list of' if n is None else n} numbers, got {shown(v)}")
     return tuple(_number(x, _at(where, k), positive=positive) for k, x in enumerate(v))
 
 
 def _name(v, where: str) -> str:
     if not isinstance(v, str) or not _NAME.fullmatch(v):
-        raise InputError(f"{where}: a name is letters, digits, '_', '-' or '.'; got {v!r}")
+        raise InputError(f"{where}: a name is letters, digits, '_', '-' or '.'; got {shown(v)}")
     return v
 
 
 def _file(v, where: str, folder: Path, *, directory: bool = False) -> Path:
     if not isinstance(v, str) or not v:
-        raise InputError(f"{where}: expected a {'folder' if directory else 'file'} name, got {v!r}")
+        raise InputError(f"{where}: expected a {'folder' if directory else 'file'} name, got {shown(v)}")
     p = Path(v).expanduser()
     p = p if p.is_absolute() else folder / p
     if not (p.is_dir() if directory else p.is_file()):
@@ -382,7 +408,7 @@ def _robot(spec, folder: Path) -> dict:
     out: dict = {}
     if "name" in m:
         if not isinstance(m["name"], str):
-            raise InputError(f"robot.name: expected a registered robot's name, got {m['name']!r}")
+            raise InputError(f"robot.name: expected a registered robot's name, got {shown(m['name'])}")
         try:
             ROBOTS.get(m["name"])
         except InputError as e:
@@ -401,7 +427,7 @@ def _robot(spec, folder: Path) -> dict:
             out["srdf"] = _file(m["srdf"], "robot.srdf", folder)
         dirs = m.get("package_dirs", [])
         if not isinstance(dirs, list):
-            raise InputError(f"robot.package_dirs: expected a list of folders, got {dirs!r}")
+            raise InputError(f"robot.package_dirs: expected a list of folders, got {shown(dirs)}")
         out["package_dirs"] = [
             str(_file(d, f"robot.package_dirs[{k}]", folder, directory=True)) for k, d in enumerate(dirs)
         ]
@@ -413,14 +439,14 @@ def _robot(spec, folder: Path) -> dict:
     if "standing_links" in m:
         links = m["standing_links"]
         if not isinstance(links, list) or not all(isinstance(v, str) and v for v in links):
-            raise InputError(f"robot.standing_links: expected a list of link names, got {links!r}")
+            raise InputError(f"robot.standing_links: expected a list of link names, got {shown(links)}")
         out["standing_links"] = tuple(links)
     return out
 
 
 def _frame(v, where: str) -> str:
     if not isinstance(v, str) or not v:
-        raise InputError(f"{where}: expected a frame name, got {v!r}")
+        raise InputError(f"{where}: expected a frame name, got {shown(v)}")
     return v
 
 
@@ -431,7 +457,7 @@ def _tool(spec, where: str, folder: Path) -> Tool | None:
     if isinstance(spec, str):
         if spec not in BUILTIN_TOOLS:
             raise InputError(
-                f"{where}: unknown tool {spec!r}; describe it (tcp, shapes) or name one of "
+                f"{where}: unknown tool {shown(spec)}; describe it (tcp, shapes) or name one of "
                 f"{', '.join(BUILTIN_TOOLS)}"
             )
         return BUILTIN_TOOLS[spec]()
@@ -449,7 +475,7 @@ def _shapes(spec, where: str, folder: Path, prefix: str) -> tuple[Shape, ...]:
     for k, s in enumerate(spec):
         shape = _shape(s, _at(where, k), folder, f"{prefix}{k}")
         if shape.name in names:
-            raise InputError(f"{_at(_at(where, k), 'name')}: {shape.name!r} is used twice")
+            raise InputError(f"{_at(_at(where, k), 'name')}: {shown(shape.name)} is used twice")
         names.add(shape.name)
         shapes.append(shape)
     return tuple(shapes)
@@ -484,7 +510,7 @@ def _shape(spec, where: str, folder: Path, default_name: str) -> Shape:
     )
     exact = m.get("exact", False)
     if not isinstance(exact, bool):
-        raise InputError(f"{_at(where, 'exact')}: expected true or false, got {exact!r}")
+        raise InputError(f"{_at(where, 'exact')}: expected true or false, got {shown(exact)}")
     try:
         mesh_arrays(mesh, scale)
     except InputError as e:

@@ -11,7 +11,7 @@ from pathlib import Path
 import coal
 import numpy as np
 
-from .errors import InputError
+from .errors import InputError, shown
 
 
 class ShapeKind(Enum):
@@ -24,6 +24,8 @@ class ShapeKind(Enum):
 
 
 SIZE_VALUES = {ShapeKind.BOX: 3, ShapeKind.SPHERE: 1, ShapeKind.CYLINDER: 2, ShapeKind.MESH: 0}
+#: the largest size, coordinate or scale (m) a shape may have: larger ones are typing errors
+MAX_MAGNITUDE = 1e6
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,22 +43,23 @@ class Shape:
     exact: bool = False
 
     def __post_init__(self):
-        what = f"shape {self.name!r}"
+        what = f"shape {shown(self.name)}"
         try:
             kind = ShapeKind(self.kind)
         except ValueError:
             choices = ", ".join(k.value for k in ShapeKind)
-            raise InputError(f"{what}: unknown shape {self.kind!r}; choose one of {choices}") from None
-        size = tuple(float(s) for s in np.atleast_1d(self.size))
+            raise InputError(f"{what}: unknown shape {shown(self.kind)}; choose one of {choices}") from None
         need = SIZE_VALUES[kind]
-        if len(size) != need or not all(np.isfinite(s) and s > 0 for s in size):
-            raise InputError(f"{what}: a {kind.value} needs {need} positive size value(s), got {self.size!r}")
-        pose = np.array(self.pose, dtype=float)
-        if pose.shape != (4, 4) or not np.isfinite(pose).all():
-            raise InputError(f"{what}: pose must be a finite 4×4 matrix")
-        scale = np.broadcast_to(np.asarray(self.scale, dtype=float), (3,))
-        if not (np.isfinite(scale).all() and (scale > 0).all()):
-            raise InputError(f"{what}: scale must be positive and finite, got {self.scale!r}")
+        size = _floats(self.size, f"{what}: a {kind.value} needs {need} positive size value(s) below 1e6")
+        if len(size) != need or not all(0 < s < MAX_MAGNITUDE for s in size):
+            raise InputError(f"{what}: a {kind.value} needs {need} positive size value(s), got {shown(size)}")
+        size = tuple(float(s) for s in size)
+        pose = np.array(_floats(self.pose, f"{what}: pose must be a finite 4×4 matrix"))
+        if pose.shape != (4, 4) or not (np.abs(pose) < MAX_MAGNITUDE).all():
+            raise InputError(f"{what}: pose must be a finite 4×4 matrix, entries below {MAX_MAGNITUDE:g}")
+        scale = np.broadcast_to(_floats(self.scale, f"{what}: scale must be 3 positive numbers"), (3,))
+        if not ((scale < MAX_MAGNITUDE).all() and (scale > 0).all()):
+            raise InputError(f"{what}: scale must be positive and below 1e6, got {shown(self.scale)}")
         mesh = None if self.mesh is None else Path(self.mesh)
         if (kind is ShapeKind.MESH) != (mesh is not None):
             raise InputError(f"{what}: a mesh file is given exactly when the shape is a mesh")
@@ -95,6 +98,29 @@ class Shape:
         return d
 
 
+def _floats(value, message: str) -> np.ndarray:
+    """``value`` as a float array (1-D at least), or InputError(message) for text, None, ragged or
+    overflowing values."""
+    try:
+        return np.atleast_1d(np.asarray(value, dtype=float))
+    except (TypeError, ValueError, OverflowError):
+        raise InputError(message) from None
+
+
+def mesh_fault(vertices: np.ndarray, faces: np.ndarray) -> str | None:
+    """Why vertex and face arrays are no mesh coal can take (non-finite or huge coordinates, faces naming
+    missing vertices, all vertices on a plane or a line), or None."""
+    if not (np.abs(vertices) < MAX_MAGNITUDE).all():
+        return f"vertex coordinates must be finite and below {MAX_MAGNITUDE:g}"
+    if faces.size and (faces.min() < 0 or faces.max() >= len(vertices)):
+        return "a face names a vertex the mesh does not have"
+    centred = vertices - vertices.mean(axis=0)
+    extent = float(np.abs(centred).max()) if centred.size else 0.0
+    if extent == 0 or np.linalg.matrix_rank(centred, tol=1e-9 * extent) < 3:
+        return "flat or collinear: its vertices enclose no volume"
+    return None
+
+
 @cache
 def _mesh(path: Path):
     import trimesh
@@ -106,7 +132,11 @@ def _mesh(path: Path):
         raise InputError(f"mesh file {path} cannot be read: {reason}") from None
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0 or len(mesh.vertices) < 4:
         raise InputError(f"mesh file {path} holds no triangle mesh (at least 4 vertices and 1 face)")
-    return np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int64)
+    vertices, faces = np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int64)
+    fault = mesh_fault(vertices, faces)
+    if fault:
+        raise InputError(f"mesh file {path}: {fault}")
+    return vertices, faces
 
 
 def mesh_arrays(path, scale=(1.0, 1.0, 1.0)) -> tuple[np.ndarray, np.ndarray]:

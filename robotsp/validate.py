@@ -8,7 +8,7 @@ from numbers import Integral, Real
 
 import numpy as np
 
-from .errors import InputError
+from .errors import InputError, shown
 
 #: seeds are handed to OMPL, LKH and PyVRP: all take a non-negative 31-bit integer
 MAX_SEED = 2**31 - 1
@@ -26,14 +26,17 @@ def number(
     """A real number (not bool), finite unless ``allow_inf``, within [low, high] (low excluded if
     ``low_open``)."""
     if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
-        raise InputError(f"{name} must be a number, got {value!r}")
-    v = float(value)
+        raise InputError(f"{name} must be a number, got {shown(value)}")
+    try:
+        v = float(value)
+    except OverflowError:
+        raise InputError(f"{name} must be a finite number, got {shown(value)}") from None
     if math.isnan(v) or (math.isinf(v) and not allow_inf):
-        raise InputError(f"{name} must be a finite number, got {value!r}")
+        raise InputError(f"{name} must be a finite number, got {shown(value)}")
     if low is not None and (v < low or (low_open and v == low)):
-        raise InputError(f"{name} must be {'>' if low_open else '>='} {low:g}, got {value!r}")
+        raise InputError(f"{name} must be {'>' if low_open else '>='} {low:g}, got {shown(value)}")
     if high is not None and v > high:
-        raise InputError(f"{name} must be <= {high:g}, got {value!r}")
+        raise InputError(f"{name} must be <= {high:g}, got {shown(value)}")
     return v
 
 
@@ -50,12 +53,12 @@ def optional_positive(value, name: str) -> float | None:
 def integer(value, name: str, *, low: int | None = None, high: int | None = None) -> int:
     """A whole number (an int or an integral numpy scalar, not bool) within [low, high]."""
     if isinstance(value, bool) or not isinstance(value, (Integral, np.integer)):
-        raise InputError(f"{name} must be a whole number, got {value!r}")
+        raise InputError(f"{name} must be a whole number, got {shown(value)}")
     v = int(value)
     if low is not None and v < low:
-        raise InputError(f"{name} must be >= {low}, got {v}")
+        raise InputError(f"{name} must be >= {low}, got {shown(v)}")
     if high is not None and v > high:
-        raise InputError(f"{name} must be <= {high}, got {v}")
+        raise InputError(f"{name} must be <= {high}, got {shown(v)}")
     return v
 
 
