@@ -11,6 +11,10 @@ class InputError(RobotspError, ValueError):
     """Bad input: the message names the file, target, field, key or option at fault."""
 
 
+class InputTypeError(InputError, TypeError):
+    """An argument of the Python API of the wrong type (the message names it and the type expected)."""
+
+
 class UnreachableError(InputError):
     """A target has no valid configuration; ``indices`` lists the targets (indices into the task file)."""
 

@@ -15,6 +15,7 @@ from .metrics import METRICS, leg_costs, pairwise_cost
 from .robot import Robot
 from .solution import Solution
 from .tasks import Tasks
+from .validate import instance
 
 
 @dataclass(frozen=True, eq=False)
@@ -125,6 +126,7 @@ def make_problem(
     (the targets as given), or a Cell (its robot; the targets with its standoff and free DoF); the default
     is the default cell (``data/cells/airbus_vs060.yaml``)."""
     METRICS.get(metric)
+    instance(tasks, Tasks, "tasks"), instance(robot, (Robot, Cell, None), "robot")
     if robot is None:
         robot = default_cell()
     if isinstance(robot, Cell):

@@ -8,7 +8,7 @@ from numbers import Integral, Real
 
 import numpy as np
 
-from .errors import InputError, shown
+from .errors import InputError, InputTypeError, shown
 
 #: seeds are handed to OMPL, LKH and PyVRP: all take a non-negative 31-bit integer
 MAX_SEED = 2**31 - 1
@@ -95,3 +95,16 @@ def configurations(value, name: str, d: int | None = None) -> np.ndarray:
         row = int(np.flatnonzero(~np.isfinite(X).all(axis=1))[0])
         raise InputError(f"{name} contains NaN or infinite values (row {row})")
     return X
+
+
+def instance(value, kinds, name: str):
+    """``value`` if it is an instance of ``kinds`` (a type or tuple of types; None among them allows None),
+    else InputTypeError naming the parameter and the types it takes."""
+    kinds = kinds if isinstance(kinds, tuple) else (kinds,)
+    if value is None and None in kinds:
+        return value
+    types = tuple(k for k in kinds if k is not None)
+    if not isinstance(value, types):
+        want = " or ".join(k.__name__ for k in types) + (" or None" if None in kinds else "")
+        raise InputTypeError(f"{name} must be a {want}, got {type(value).__name__}")
+    return value
