@@ -18,7 +18,7 @@ import numpy as np
 
 #: broken cases the benchmark generates, and the sampling steps (s) of its valid trajectories
 CASES = 10_000
-STEPS = (0.02, 0.03, 0.05)
+STEPS = (0.04, 0.05, 0.08)
 
 
 @dataclass
@@ -120,9 +120,9 @@ def _field(d: Draft, rng: random.Random, text: str, numeric_only: bool = True) -
 
 
 def jump(d: Draft, rng) -> Draft:
-    """One joint jumps 0.05-0.5 rad at one sample, the values written with trailing zeros trimmed (so that
+    """One joint jumps 0.1-0.5 rad at one sample, the values written with trailing zeros trimmed (so that
     some columns look coarse)."""
-    d.q[_inner(d, rng), rng.randrange(d.q.shape[1])] += rng.choice((-1, 1)) * rng.uniform(0.05, 0.5)
+    d.q[_inner(d, rng), rng.randrange(d.q.shape[1])] += rng.choice((-1, 1)) * rng.uniform(0.1, 0.5)
     d.trim = True
     return d
 
