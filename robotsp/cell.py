@@ -275,7 +275,6 @@ class _Loader(yaml.SafeLoader):
             seen.add(key)
         return super().construct_mapping(node, deep)
 
-
     def construct_yaml_int(self, node):
         if len(node.value) > 30:  # Python refuses to convert 4,300 digits; no cell value needs 30
             raise yaml.constructor.ConstructorError(

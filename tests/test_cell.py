@@ -66,7 +66,7 @@ def samples_check(sol, cell, dt: float = 0.005):
 
 def solve_and_check(tmp_path, cell_file, tasks_file, *extra) -> tuple[dict, str]:
     """robotsp solve --cell --tasks, then robotsp check on its files: (solution JSON, check's report)."""
-    out, traj = tmp_path / "s.json", tmp_path / "t.csv"
+    out, traj = tmp_path / "s.json", tmp_path / "trajectory.csv"
     code = main(["solve", "--cell", str(cell_file), "--tasks", str(tasks_file), "--out", str(out),
                  "--trajectory", str(traj), *extra])  # fmt: skip
     assert code == 0
@@ -308,7 +308,7 @@ def test_the_standoff_is_the_cells(tmp_path, panel):
     panel.first(5).to_csv(tmp_path / "t.csv")
     d, _ = solve_and_check(tmp_path, cell_file, tmp_path / "t.csv")
     assert d["targets"]["standoff"] == 0.03
-    args = ["check", str(tmp_path / "s.json"), str(tmp_path / "t.csv"), "--cell", DEFAULT_CELL]
+    args = ["check", str(tmp_path / "s.json"), str(tmp_path / "trajectory.csv"), "--cell", DEFAULT_CELL]
     r = subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
     assert (
         r.returncode == EXIT_BAD_INPUT and len(r.stderr.strip().splitlines()) == 1 and "standoff" in r.stderr

@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 
 import robotsp.check
 from robotsp.bench.check import BREAKS, Base, broken
-from robotsp.check import Samples, parse_solution, parse_trajectory
+from robotsp.check import LimitUse, Samples, check, parse_solution, parse_trajectory
+from robotsp.check.report import limit_use
 from robotsp.check.trajectory import MAX_RESOLUTION, column_resolution
 from robotsp.cli import EXIT_BAD_INPUT, main
 from robotsp.errors import InputError
@@ -142,3 +143,30 @@ def test_cli_check_refuses_a_solution_with_nan_or_a_repeated_target(tmp_path, ba
         assert main(["check", str(sol), str(traj)]) == EXIT_BAD_INPUT
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and needle in err[0], err
+
+
+def test_limit_use_says_when_only_rounding_explains_it():
+    """A use above 1 that the file's rounding explains is "within limits (rounding)"; beyond it, "over the
+    limit"; the worst entry and its allowance are found as by hand (NaN counts as the worst)."""
+    ratio = np.array([[0.5, 1.0003], [0.9, 0.2]])
+    use = limit_use(ratio, np.array([0.0, 0.1]), np.array([[0.0, 0.002], [0.0, 0.0]]), np.array([1.0, 2.0]))
+    assert (use.ratio, use.joint, use.time, use.allowance, use.slack) == (1.0003, 2, 0.0, 0.002, 0.001)
+    assert use.status == "within limits (rounding)"
+    assert LimitUse(1.0011, 1, 0.0, 0.002, 0.001).status == "over the limit"
+    assert LimitUse(0.99, 1, 0.0).status == "within limits"
+    assert np.isinf(limit_use(np.array([[0.1, np.nan]]), np.zeros(1), 0.0, 1.0).ratio)
+
+
+def test_the_report_opens_with_a_one_line_verdict(base):
+    """The first line of the report is the verdict: PASS with what was shown, or FAIL with the first
+    violation; each limit line says whether it is within limits."""
+    sol, traj = base.valid(random.Random(1)).files()
+    report = check(parse_solution(sol), parse_trajectory(traj), base.cell, model=base.model)
+    lines = report.text().splitlines()
+    assert lines[0].startswith("verdict: PASS (3 of 3 targets reached in order, no collision")
+    assert sum("within limits" in ln for ln in lines) == 3
+    d = base.valid(random.Random(1))
+    d.solution["execution_time"] += 1
+    sol, traj = d.files()
+    report = check(parse_solution(sol), parse_trajectory(traj), base.cell, model=base.model)
+    assert report.text().splitlines()[0].startswith("verdict: FAIL (1 violation(s); first: timing: stated")
