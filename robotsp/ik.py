@@ -14,15 +14,19 @@ from .errors import InputError, UnreachableError
 MAX_CANDIDATES_PER_TARGET = 8192
 
 
-def check_candidate_budget(n_angles: int, solutions_per_pose: int, step: float) -> None:
-    """InputError when ``n_angles`` × ``solutions_per_pose`` exceeds MAX_CANDIDATES_PER_TARGET."""
+def check_candidate_budget(
+    n_angles: int, solutions_per_pose: int, step: float, per: str = "IK solutions"
+) -> None:
+    """InputError when ``n_angles`` × ``solutions_per_pose`` exceeds MAX_CANDIDATES_PER_TARGET (``per``
+    names the second factor: IK solutions, or the values of a redundant joint's grid, checked first)."""
     total = n_angles * solutions_per_pose
     if total > MAX_CANDIDATES_PER_TARGET:
         smallest = 360.0 * solutions_per_pose / MAX_CANDIDATES_PER_TARGET
+        hint = f"use a step of at least {smallest:.2f}°" if per == "IK solutions" else "use a larger step"
         raise InputError(
-            f"step size {np.degrees(step):g}°: {n_angles} free-DoF angles × {solutions_per_pose} IK "
-            f"solutions = {total:,} candidate configurations per target, above the budget of "
-            f"{MAX_CANDIDATES_PER_TARGET:,}; use a step of at least {smallest:.2f}°"
+            f"step size {np.degrees(step):g}°: {n_angles} free-DoF angles × {solutions_per_pose} {per} "
+            f"= {total:,} candidate configurations per target, above the budget of "
+            f"{MAX_CANDIDATES_PER_TARGET:,}; {hint}"
         )
 
 
@@ -143,6 +147,9 @@ def compute_layers(
     orientations have one pose each (angle 0). A target left with none is an UnreachableError unless
     ``skip_unreachable``."""
     n_angles = 1 if tasks.orientations is not None else free_dof_count(step)
+    locked = robot.description.locked_joint  # its grid (range/step values) is bounded before it is built
+    grid = 1 if locked is None else int((robot.upper[locked] - robot.lower[locked]) / step) + 1
+    check_candidate_budget(n_angles, grid, step, "values of the redundant joint")
     solutions = robot.ik(step).max_solutions
     check_candidate_budget(n_angles, solutions, step)
     batch = max(1, min(CHUNK, BATCH_CANDIDATES // (n_angles * solutions)))
