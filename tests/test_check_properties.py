@@ -20,7 +20,7 @@ from robotsp.check import LimitUse, Samples, check, parse_solution, parse_trajec
 from robotsp.check.report import limit_use
 from robotsp.check.trajectory import MAX_RESOLUTION, column_resolution
 from robotsp.cli import EXIT_BAD_INPUT, main
-from robotsp.errors import InputError
+from robotsp.errors import InputError, InputTypeError
 
 PACKAGE = Path(robotsp.check.__file__).parent
 
@@ -170,3 +170,13 @@ def test_the_report_opens_with_a_one_line_verdict(base):
     sol, traj = d.files()
     report = check(parse_solution(sol), parse_trajectory(traj), base.cell, model=base.model)
     assert report.text().splitlines()[0].startswith("verdict: FAIL (1 violation(s); first: timing: stated")
+
+
+def test_check_refuses_wrong_types_with_robotsp_errors(base):
+    sol, traj = base.valid(random.Random(2)).files()
+    with pytest.raises(InputTypeError, match="samples must be"):
+        check(parse_solution(sol), traj, base.cell)
+    with pytest.raises(InputTypeError, match="cell must be"):
+        check(parse_solution(sol), parse_trajectory(traj), "airbus_vs060")
+    with pytest.raises(InputError, match="a solution is a JSON object"):
+        check([], parse_trajectory(traj), base.cell)

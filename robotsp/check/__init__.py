@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, InputTypeError
 from . import violations as v
 from .claim import Claim, claim, parse_solution, read_solution
 from .model import FclModel
@@ -48,7 +48,9 @@ def check(
     velocity in it, nor a second divided difference the largest acceleration (the motion is continuously
     differentiable)."""
     if not isinstance(samples, Samples):
-        raise InputError(f"samples must be robotsp.check.Samples, got {type(samples).__name__}")
+        raise InputTypeError(f"samples must be robotsp.check.Samples, got {type(samples).__name__}")
+    if not all(hasattr(cell, k) for k in ("robot", "obstacles", "standoff")):
+        raise InputTypeError(f"cell must be a robotsp Cell, got {type(cell).__name__}")
     robot = cell.robot
     stated = claim(solution, cell, name)
     if samples.q.shape[1] != robot.dof:
