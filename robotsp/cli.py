@@ -35,6 +35,8 @@ class _Parser(argparse.ArgumentParser):
     """argparse that reports bad usage in one line."""
 
     def error(self, message):
+        if len(message) > 200:  # argparse quotes the value it refused: never an unbounded one
+            message = f"{message[:120]}…{message[-40:]}"
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 

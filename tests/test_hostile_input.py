@@ -188,3 +188,10 @@ def test_error_messages_never_format_an_unbounded_value():
             number(value, "size")
         assert len(str(e.value)) < 200
     assert len(shown(10**5000)) < 100 and len(shown("y" * 10**6)) < 100
+
+
+def test_a_huge_option_value_is_shown_cut_short(capsys):
+    """argparse quotes the value it refuses: a 5,000-digit --rounds is shown in a short line."""
+    with pytest.raises(SystemExit) as e:
+        main(["solve", "--first", "2", "--rounds", "9" * 5000])
+    one_line(e.value.code, capsys.readouterr().err, "--rounds", EXIT_BAD_INPUT)
