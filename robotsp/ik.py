@@ -14,24 +14,32 @@ from .errors import InputError, UnreachableError
 MAX_CANDIDATES_PER_TARGET = 8192
 
 
-def check_candidate_budget(n_angles: int, solutions_per_pose: int, step: float) -> None:
-    """InputError when ``n_angles`` × ``solutions_per_pose`` exceeds MAX_CANDIDATES_PER_TARGET."""
+def check_candidate_budget(
+    n_angles: int, solutions_per_pose: int, step: float, per: str = "IK solutions"
+) -> None:
+    """InputError when ``n_angles`` × ``solutions_per_pose`` exceeds MAX_CANDIDATES_PER_TARGET (``per``
+    names the second factor: IK solutions, or the values of a redundant joint's grid, checked first)."""
     total = n_angles * solutions_per_pose
     if total > MAX_CANDIDATES_PER_TARGET:
         smallest = 360.0 * solutions_per_pose / MAX_CANDIDATES_PER_TARGET
+        hint = f"use a step of at least {smallest:.2f}°" if per == "IK solutions" else "use a larger step"
         raise InputError(
-            f"step size {np.degrees(step):g}°: {n_angles} free-DoF angles × {solutions_per_pose} IK "
-            f"solutions = {total:,} candidate configurations per target, above the budget of "
-            f"{MAX_CANDIDATES_PER_TARGET:,}; use a step of at least {smallest:.2f}°"
+            f"step size {np.degrees(step):g}°: {n_angles} free-DoF angles × {solutions_per_pose} {per} "
+            f"= {total:,} candidate configurations per target, above the budget of "
+            f"{MAX_CANDIDATES_PER_TARGET:,}; {hint}"
         )
+
+
+def free_dof_count(step: float) -> int:
+    """How many free-DoF angles a step makes (counted, nothing allocated: the budget is checked first)."""
+    if not np.isfinite(step) or step <= 0 or step > 2 * np.pi + 1e-12:
+        raise InputError(f"step size must be in (0, 360] degrees, got {np.degrees(step):g}")
+    return int(np.ceil(2 * np.pi / step - 1e-9))
 
 
 def free_dof_angles(step: float) -> np.ndarray:
     """Angles 0, step, 2·step, … below 2π of the rotation about the drilling axis."""
-    if not np.isfinite(step) or step <= 0 or step > 2 * np.pi + 1e-12:
-        raise InputError(f"step size must be in (0, 360] degrees, got {np.degrees(step):g}")
-    n = int(np.ceil(2 * np.pi / step - 1e-9))
-    return step * np.arange(n)
+    return step * np.arange(free_dof_count(step))
 
 
 def target_frames(tool_positions, directions, angles) -> np.ndarray:
@@ -138,7 +146,10 @@ def compute_layers(
     candidates (a progress bar for several batches unless ``progress`` is False); targets with fixed
     orientations have one pose each (angle 0). A target left with none is an UnreachableError unless
     ``skip_unreachable``."""
-    n_angles = 1 if tasks.orientations is not None else len(free_dof_angles(step))
+    n_angles = 1 if tasks.orientations is not None else free_dof_count(step)
+    locked = robot.description.locked_joint  # its grid (range/step values) is bounded before it is built
+    grid = 1 if locked is None else int((robot.upper[locked] - robot.lower[locked]) / step) + 1
+    check_candidate_budget(n_angles, grid, step, "values of the redundant joint")
     solutions = robot.ik(step).max_solutions
     check_candidate_budget(n_angles, solutions, step)
     batch = max(1, min(CHUNK, BATCH_CANDIDATES // (n_angles * solutions)))
@@ -201,11 +212,11 @@ def _layers(tasks, robot, step: float = np.pi / 4, *, skip_unreachable: bool = F
     """Every analytic IK solution (2π copies within the limits included) of every free-DoF angle of every
     target, minus those in collision. A target left with none is an UnreachableError unless
     ``skip_unreachable``."""
-    angles = free_dof_angles(step)
-    if tasks.orientations is not None:
-        angles = angles[:1]
     ik = robot.ik(step)
-    check_candidate_budget(len(angles), ik.max_solutions, step)
+    check_candidate_budget(
+        1 if tasks.orientations is not None else free_dof_count(step), ik.max_solutions, step
+    )
+    angles = free_dof_angles(step)[: 1 if tasks.orientations is not None else None]
     worker = robot.worker() if worker is None else worker
     Q = candidates(tasks, robot, step)
     n = len(Q)
