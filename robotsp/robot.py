@@ -3,6 +3,7 @@ analytic IK. A ``Robot`` is immutable data; a ``RobotWorker`` holds one thread's
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -12,6 +13,7 @@ import numpy as np
 import pinocchio as pin
 
 from .collision_geometry import convex_hulls, meshes_from_files
+from .collision_pairs import DisabledPair, PairSettings, Reason, derive_pairs
 from .errors import InputError
 from .kinematics import AnalyticIK, joint_grid
 from .robots import ROBOTS, RobotDescription, urdf_description
@@ -53,6 +55,7 @@ class Robot:
     tool: Tool
     obstacles: tuple[Shape, ...] = ()
     base: np.ndarray = field(default_factory=lambda: np.eye(4))
+    unchecked: tuple[DisabledPair, ...] = ()
 
     @property
     def dof(self) -> int:
@@ -297,7 +300,7 @@ def _urdf_text(desc: RobotDescription) -> str:
     """The URDF with its mapped ``package://`` prefixes resolved (the file itself is left as it is)."""
     from .urdf import resolve_packages
 
-    return resolve_packages(desc.urdf_path, desc.package_map, desc.name)
+    return resolve_packages(desc.urdf_path, desc.package_map, desc.name, desc.package_dirs)
 
 
 def assemble(desc: RobotDescription, tool: Tool, obstacles, velocity, acceleration, home, base) -> Robot:
@@ -362,6 +365,9 @@ def assemble(desc: RobotDescription, tool: Tool, obstacles, velocity, accelerati
     home = (lower + upper) / 2 if len(home) == 0 else np.asarray(home, dtype=float)
     if home.shape != (nq,) or not np.isfinite(home).all():
         raise InputError(f"{what}: home must have {nq} finite values, got {home.tolist()}")
+    if not (home >= lower - 1e-9).all() or not (home <= upper + 1e-9).all():
+        raise InputError(f"{what}: home {home.tolist()} is outside the joint limits")
+    unchecked = _derived_pairs(model, cmodel, desc, home, lower, upper)
     robot = Robot(
         desc.name,
         desc,
@@ -378,12 +384,39 @@ def assemble(desc: RobotDescription, tool: Tool, obstacles, velocity, accelerati
         tool,
         tuple(obstacles),
         base,
+        unchecked,
     )
     if not robot.within_limits(home)[0]:
         raise InputError(f"{what}: home {home.tolist()} is outside the joint limits")
     if robot.worker().in_collision(home)[0]:
         raise InputError(f"{what}: home {home.tolist()} is in collision: {colliding_pairs(robot, home)}")
     return robot
+
+
+def _derived_pairs(model, cmodel, desc: RobotDescription, home, lower, upper) -> tuple[DisabledPair, ...]:
+    """Remove from ``cmodel`` the pairs that need no check (link pairs only without an SRDF; obstacles a
+    link rests on always) and report on stderr those in contact at home."""
+    groups = [_group(model, g) for g in cmodel.geometryObjects]
+    pairs = derive_pairs(model, cmodel, groups, home, lower, upper, links=desc.srdf is None,
+                         settings=PairSettings(margin=CONTACT_MARGIN))  # fmt: skip
+    off = {frozenset((p.first, p.second)) for p in pairs}
+    for cp in list(cmodel.collisionPairs):
+        if frozenset((groups[cp.first], groups[cp.second])) in off:
+            cmodel.removeCollisionPair(cp)
+    touching = [f"{p.first}–{p.second}" for p in pairs if p.reason in (Reason.DEFAULT, Reason.RESTING)]
+    if touching:
+        _note(f"robot {desc.name}: not checked, in contact at home: {', '.join(touching)}")
+    return pairs
+
+
+_NOTED: set[str] = set()
+
+
+def _note(message: str) -> None:
+    """One line on stderr, once per process."""
+    if message not in _NOTED:
+        _NOTED.add(message)
+        print(f"robotsp: note: {message}", file=sys.stderr)
 
 
 def _place(model: pin.Model, cmodel: pin.GeometryModel, base: pin.SE3) -> None:
@@ -428,7 +461,7 @@ def _group(model, g) -> str:
 
 def _add_collision_pairs(model, cmodel, desc: RobotDescription, tool_link: str) -> None:
     """All pairs between bodies of different groups, minus the SRDF's and the description's disabled link
-    pairs, links on the same joint, obstacle pairs, and the tool against the link it is bolted to; the
+    pairs, links on the same joint, obstacle pairs, and the tool against the links fixed to the flange; the
     floor is not checked against the links that stand on it."""
     groups = [_group(model, g) for g in cmodel.geometryObjects]
     joints = [g.parentJoint for g in cmodel.geometryObjects]
@@ -442,10 +475,9 @@ def _add_collision_pairs(model, cmodel, desc: RobotDescription, tool_link: str) 
                 continue
             if a.startswith(OBSTACLE_PREFIX) and b.startswith(OBSTACLE_PREFIX):
                 continue
-            if joints[i] == joints[j] and not (
-                {a, b} & {TOOL_GROUP} or a.startswith(OBSTACLE_PREFIX) or b.startswith(OBSTACLE_PREFIX)
-            ):  # links fixed to each other
-                continue
+            obstacle = a.startswith(OBSTACLE_PREFIX) or b.startswith(OBSTACLE_PREFIX)
+            if joints[i] == joints[j] and not obstacle:
+                continue  # links fixed to each other, or the tool and a link fixed to the flange
             cmodel.addCollisionPair(pin.CollisionPair(i, j))
     if desc.srdf_path is not None:
         if not Path(desc.srdf_path).is_file():

@@ -1,33 +1,175 @@
-"""URDF files loaded into Pinocchio with their ``package://`` URIs resolved, and the vendored files' record.
+"""URDF files loaded into Pinocchio as they are published: ``package://`` URIs resolved, mesh paths relative
+to the URDF's folder, ``.xacro`` files expanded.
 
 A URDF written for ROS names its meshes ``package://<package>/<path>``; a vendored copy keeps the file
 unchanged and maps each package prefix to the folder that holds the files, rewriting the URIs in memory
-at load time."""
+at load time. A package that is not mapped is looked for above the URDF: a folder named like the package,
+or one whose ``package.xml`` names it (as a ROS workspace lays them out). A ``.xacro`` file is expanded
+with the ``xacro`` package (its ``$(find pkg)`` by the same search) into a cached URDF whose mesh paths are
+absolute, so every reader of the file sees the same robot."""
 
 from __future__ import annotations
 
+import hashlib
+import os
+import re
+import xml.etree.ElementTree as ET
+from contextlib import contextmanager
 from pathlib import Path
 
 import pinocchio as pin
 
 from .errors import InputError
 
+_PACKAGE = re.compile(r"package://([^/\"'\s]+)/")
+#: folders above the URDF searched for a package it names (a ROS workspace nests a few deep)
+SEARCH_LEVELS = 6
 
-def resolve_packages(urdf, packages: dict, name: str) -> str:
-    """The URDF's text with each mapped ``package://<prefix>/`` replaced by its folder."""
-    path = Path(urdf)
+
+def is_xacro(path) -> bool:
+    return Path(path).name.endswith(".xacro")
+
+
+def _package_name(folder: Path) -> str | None:
+    """The name a ``package.xml`` in ``folder`` gives its package, if there is one."""
+    manifest = folder / "package.xml"
+    if not manifest.is_file():
+        return None
+    try:
+        node = ET.parse(manifest).getroot().find("name")
+    except (ET.ParseError, OSError):
+        return None
+    return None if node is None or not node.text else node.text.strip()
+
+
+def find_package(package: str, start) -> Path | None:
+    """The folder of ``package`` at or above ``start`` (up to SEARCH_LEVELS folders up): a folder named
+    like it, or whose ``package.xml`` names it, there or one level down (a sibling package)."""
+    here = Path(start).resolve()
+    for folder in [here, *here.parents][: SEARCH_LEVELS + 1]:
+        if folder.name == package or _package_name(folder) == package:
+            return folder
+        if (folder / package).is_dir():
+            return folder / package
+        try:
+            children = sorted(p for p in folder.iterdir() if p.is_dir())
+        except OSError:
+            continue
+        for child in children:
+            if _package_name(child) == package:
+                return child
+    return None
+
+
+def found_packages(xml: str, urdf, known=(), package_dirs=()) -> dict[str, Path]:
+    """``package://`` names in ``xml`` that neither ``known`` prefixes nor ``package_dirs`` resolve, mapped
+    to their folders above the URDF; InputError naming the first that is nowhere."""
+    urdf = Path(urdf)
+    known = {k.strip("/").split("/")[0] for k in known}
+    found = {}
+    for package in sorted(set(_PACKAGE.findall(xml)) - known):
+        if any((Path(d) / package).is_dir() for d in package_dirs):
+            continue
+        folder = find_package(package, urdf.parent)
+        if folder is None:
+            raise InputError(
+                f"URDF {urdf}: package://{package} is neither under a --package-dir nor a folder above the "
+                f"URDF (named {package}, or with a package.xml naming it)"
+            )
+        found[package] = folder
+    return found
+
+
+def _read(path: Path, name: str) -> str:
     if not path.is_file():
         raise InputError(f"robot {name}: URDF file {path} does not exist")
     try:
-        xml = path.read_text()
+        return path.read_text()
     except (OSError, UnicodeDecodeError) as e:
         raise InputError(f"robot {name}: cannot read URDF file {path}: {e}") from None
-    for prefix, folder in packages.items():
+
+
+def _relative_meshes(xml: str, folder: Path) -> str:
+    """``xml`` with each mesh filename that is a relative path made absolute against ``folder``."""
+
+    def absolute(m: re.Match) -> str:
+        uri = m.group(2)
+        if "://" in uri or Path(uri).is_absolute():
+            return m.group(0)
+        return f"{m.group(1)}{(folder / uri).resolve()}{m.group(3)}"
+
+    return re.sub(r"(<mesh\b[^>]*?\bfilename\s*=\s*[\"'])([^\"']+)([\"'])", absolute, xml)
+
+
+def resolve_packages(urdf, packages: dict, name: str, package_dirs=()) -> str:
+    """The URDF's text with each mapped ``package://<prefix>/`` replaced by its folder, the packages found
+    above the URDF likewise, and relative mesh paths made absolute."""
+    path = Path(urdf)
+    xml = _read(path, name)
+    found = found_packages(xml, path, packages, package_dirs)
+    for prefix, folder in {**packages, **found}.items():
         folder = Path(folder).resolve()
         if not folder.is_dir():
             raise InputError(f"robot {name}: folder {folder} for package://{prefix} does not exist")
         xml = xml.replace(f"package://{prefix.strip('/')}/", f"{folder}/")
-    return xml
+    return _relative_meshes(xml, path.parent.resolve())
+
+
+def cache_dir() -> Path:
+    """Where expanded ``.xacro`` files are kept: ``$ROBOTSP_CACHE``, else the user's cache folder."""
+    root = os.environ.get("ROBOTSP_CACHE") or Path(os.environ.get("XDG_CACHE_HOME", "~/.cache")) / "robotsp"
+    return Path(root).expanduser() / "urdf"
+
+
+@contextmanager
+def _find_by_search(start: Path):
+    """xacro's ``$(find pkg)`` answered by ``find_package`` above ``start`` (no ROS install needed)."""
+    from xacro import substitution_args as sa
+
+    def find(pkg):
+        folder = find_package(pkg, start)
+        if folder is None:
+            raise InputError(f"xacro {start}: $(find {pkg}): no folder of that package above it")
+        return str(folder)
+
+    saved = sa._eval_find, sa._eval_dict["find"]
+    sa._eval_find, sa._eval_dict["find"] = find, find
+    try:
+        yield
+    finally:
+        sa._eval_find, sa._eval_dict["find"] = saved
+
+
+def expand_xacro(path, args: dict | None = None, package_dirs=()) -> Path:
+    """The URDF a ``.xacro`` file expands to with ``args`` (name → value), written once into
+    ``cache_dir()`` with its package URIs and relative mesh paths made absolute."""
+    import xacro
+
+    path = Path(path).resolve()
+    args = {str(k): str(v) for k, v in (args or {}).items()}
+    text = _read(path, path.stem)
+    key = hashlib.sha256(repr((str(path), text, sorted(args.items()), list(package_dirs))).encode())
+    out = cache_dir() / f"{path.name.split('.')[0]}-{key.hexdigest()[:16]}.urdf"
+    if out.is_file():
+        return out
+    try:
+        with _find_by_search(path.parent):
+            doc = xacro.process_file(str(path), mappings=args)
+    except InputError:
+        raise
+    except Exception as e:  # xacro raises its own errors, XML errors and NameErrors of its expressions
+        first = str(e).splitlines()[0] if str(e) else ""
+        raise InputError(f"xacro {path}: {type(e).__name__}: {first}") from None
+    xml = doc.toprettyxml(indent="  ")
+    found = found_packages(xml, path, (), package_dirs)
+    for package, folder in found.items():
+        xml = xml.replace(f"package://{package}/", f"{folder}/")
+    xml = _relative_meshes(xml, path.parent)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(f".tmp{os.getpid()}")
+    tmp.write_text(xml)
+    tmp.replace(out)
+    return out
 
 
 def load_urdf(
@@ -40,10 +182,10 @@ def load_urdf(
 ):
     """Pinocchio (model, geometry model or None) of a URDF file. ``packages`` maps a ``package://`` prefix
     (a package name, optionally with a sub-folder) to a folder; other URIs resolve through
-    ``package_dirs``; ``geometry=None`` skips the meshes."""
+    ``package_dirs`` or the package folders above the URDF; ``geometry=None`` skips the meshes."""
     path = Path(urdf)
     label = name or path.stem
-    xml = resolve_packages(path, packages or {}, label)
+    xml = resolve_packages(path, packages or {}, label, package_dirs)
     try:
         model = pin.buildModelFromXML(xml)
         gmodel = (
