@@ -234,6 +234,10 @@ def cmd_solve(args) -> int:
             from .files import check_writable
 
             check_writable(getattr(args, opt))
+    if args.trajectory:
+        from .trajectory_files import TrajectoryFormat
+
+        TrajectoryFormat.of(args.trajectory)
     cell = _cell(args)
     tasks = _load(args, cell)
     robot = cell.robot
@@ -251,7 +255,10 @@ def cmd_solve(args) -> int:
 
         sol = execute(sol, robot, seed=args.seed, time_limit=args.plan_time)
         if args.trajectory and sol.complete:
-            outputs[Path(args.trajectory)] = sol.trajectory_csv(args.dt)
+            from .trajectory_files import sample, trajectory_file
+
+            samples = sample(sol, robot.joint_names, args.dt)
+            outputs[Path(args.trajectory)] = trajectory_file(args.trajectory, samples)
     if args.html:
         from . import viz
 
@@ -347,6 +354,26 @@ def cmd_check(args) -> int:
     return EXIT_INCOMPLETE
 
 
+def cmd_pairs(args) -> int:
+    from .collision_pairs import PairSettings, srdf_text
+    from .robot import rederived
+
+    settings = PairSettings(samples=args.samples, seed=args.seed, skip_never=args.skip_never)
+    robot = rederived(_cell(args).robot, settings)
+    text = srdf_text(robot.name, robot.unchecked, samples=args.samples, seed=args.seed)
+    _emit_text(text, args.out)
+    return EXIT_COMPLETE
+
+
+def _emit_text(text: str, out: str | None) -> None:
+    from .files import write_all
+
+    if out:
+        write_all({Path(out): text})
+    else:
+        sys.stdout.write(text)
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .methods import METHODS
     from .metrics import METRICS
@@ -393,7 +420,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="skip Step 3 (trajectories); --show/--html then animate a stand-in motion",
     )
     s.add_argument("--plan-time", type=float, default=2.0, metavar="S", help="planning budget per leg (s)")
-    s.add_argument("--trajectory", metavar="CSV", help="write the sampled trajectory here")
+    s.add_argument(
+        "--trajectory",
+        metavar="FILE",
+        help="write the sampled trajectory here: .csv (what check reads), .yaml (a ROS 2 "
+        "trajectory_msgs/JointTrajectory) or .mcap (that message in an MCAP file)",
+    )
     s.add_argument("--dt", type=float, default=0.005, help="trajectory sampling step (s)")
     s.add_argument("--out", metavar="FILE.json", help="write the JSON here instead of stdout")
     s.add_argument(
@@ -444,6 +476,21 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("trajectory", metavar="TRAJECTORY.csv", help="its trajectory (robotsp solve --trajectory)")
     _add_robot_options(c, "the arm the solution was made for")
     c.set_defaults(func=cmd_check)
+
+    r = sub.add_parser(
+        "pairs",
+        help="derive the link pairs that need no collision check and write them as an SRDF",
+        description="Derive, as MoveIt's Setup Assistant does, the link pairs robotsp leaves unchecked "
+        "(adjacent, in contact at home, always in collision over a seeded sample; never in collision with "
+        "--skip-never) and write them as an SRDF to read, edit and pass back (--srdf, robot.srdf). A given "
+        "SRDF is ignored here.",
+    )
+    _add_robot_options(r, "the arm whose pairs to derive")
+    r.add_argument("--samples", type=_positive_int, default=1000, help="configurations sampled")
+    r.add_argument("--seed", type=int, default=0, help="seed of the sample")
+    r.add_argument("--skip-never", action="store_true", help="also leave out pairs never in collision")
+    r.add_argument("--out", metavar="FILE.srdf", help="write the SRDF here instead of stdout")
+    r.set_defaults(func=cmd_pairs)
     return p
 
 

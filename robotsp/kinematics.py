@@ -53,6 +53,7 @@ class AnalyticIK:
     H: np.ndarray = field(init=False, repr=False)
     P: np.ndarray = field(init=False, repr=False)
     end_to_flange: np.ndarray = field(init=False, repr=False)
+    track_axis: np.ndarray | None = field(init=False, repr=False)
     family: str = field(init=False)
     _solvers: tuple = field(init=False, repr=False)
 
@@ -74,26 +75,22 @@ class AnalyticIK:
                 f"robot {self.name}: joints {[m.names[j] for j in extra]} are not on the chain "
                 f"{self.base_frame} → {self.flange_frame}; remove them (pin.buildReducedModel)"
             )
-        for j in chain:
-            jm = m.joints[j]
-            if jm.nq != 1 or not jm.shortname().startswith("JointModelR"):
-                raise InputError(
-                    f"robot {self.name}: joint {m.names[j]!r} is a {jm.shortname()}; "
-                    "analytic IK needs revolute joints with one coordinate each"
-                )
-        if not np.all(np.diff([m.joints[j].idx_q for j in chain]) > 0):
-            raise InputError(f"robot {self.name}: the chain's joints are not in configuration order")
+        track = self._check_chain(m, chain)
         if not isinstance(self.num_threads, (int, np.integer)) or self.num_threads < 1:
             raise InputError(
                 f"robot {self.name}: num_threads must be a positive integer, got {self.num_threads!r}"
             )
         locked = self._locked_values(m, chain)
 
-        H, P, end_to_flange = _chain_description(m, chain, base_id, flange_id)
-        for attr, val in (("H", H), ("P", P), ("end_to_flange", end_to_flange)):
-            val.setflags(write=False)
+        arm = chain[1:] if track else chain
+        H, P, end_to_flange = _chain_description(m, arm, base_id, flange_id)
+        axis = _track_axis(m, chain[0], base_id) if track else None
+        for attr, val in (("H", H), ("P", P), ("end_to_flange", end_to_flange), ("track_axis", axis)):
+            if val is not None:
+                val.setflags(write=False)
             object.__setattr__(self, attr, val)
         fixed = [[(self.locked_joint, float(v))] for v in locked] if self.locked_joint is not None else [[]]
+        fixed = [[]] if track else fixed
         solvers = []
         for fx in fixed:
             solver = HPRobot(H, P, fx)
@@ -108,6 +105,28 @@ class AnalyticIK:
         object.__setattr__(self, "family", solvers[0].getKinematicFamily())
         object.__setattr__(self, "_solvers", tuple(solvers))
         object.__setattr__(self, "locked_values", tuple(float(v) for v in locked))
+
+    def _check_chain(self, m, chain) -> bool:
+        """Whether the chain is a linear track (a locked prismatic first joint) before revolute joints;
+        InputError for any other joint kind, or joints out of configuration order."""
+        track = False
+        for j in chain:
+            jm = m.joints[j]
+            if jm.nq == 1 and jm.shortname().startswith("JointModelP"):
+                if j != chain[0] or jm.idx_q != self.locked_joint:
+                    raise InputError(
+                        f"robot {self.name}: prismatic joint {m.names[j]!r} must be the chain's first joint "
+                        "(a linear track under the arm), locked at each track position"
+                    )
+                track = True
+            elif jm.nq != 1 or not jm.shortname().startswith("JointModelR"):
+                raise InputError(
+                    f"robot {self.name}: joint {m.names[j]!r} is a {jm.shortname()}; "
+                    "analytic IK needs revolute joints with one coordinate each (or a linear track first)"
+                )
+        if not np.all(np.diff([m.joints[j].idx_q for j in chain]) > 0):
+            raise InputError(f"robot {self.name}: the chain's joints are not in configuration order")
+        return track
 
     def _locked_values(self, m, chain) -> np.ndarray:
         """The validated values of the locked joint (none for a 6-joint arm)."""
@@ -150,9 +169,17 @@ class AnalyticIK:
         """An upper bound on the configurations of one pose: 8 per locked value, times the 2π copies that
         each joint's range can hold."""
         span = self.model.upperPositionLimit - self.model.lowerPositionLimit
-        finite = np.isfinite(span)
+        finite = np.isfinite(span) & ~self.linear
         copies = np.where(finite, np.maximum(np.ceil(np.where(finite, span, 0) / TWO_PI - 1e-9), 1), 1)
         return int(8 * max(1, len(self.locked_values)) * np.prod(copies))
+
+    @property
+    def linear(self) -> np.ndarray:
+        """Bool (dof,): the track's joint (metres, never wrapped by 2π)."""
+        out = np.zeros(self.dof, bool)
+        if self.track_axis is not None:
+            out[self.locked_joint] = True
+        return out
 
     @property
     def lower(self) -> np.ndarray:
@@ -175,21 +202,38 @@ class AnalyticIK:
         if bad.size:
             raise InputError(f"robot {self.name}: pose {bad[0]} has non-finite entries")
         Q = self._raw_solutions(T)
-        return _limit_copies(Q, self.model.lowerPositionLimit, self.model.upperPositionLimit)
+        return _limit_copies(Q, self.model.lowerPositionLimit, self.model.upperPositionLimit, self.linear)
 
     def _raw_solutions(self, T) -> np.ndarray:
         """(P, R, dof) EAIK's distinct exact solutions, angles in [-π, π), NaN rows where there are fewer."""
         Te = np.ascontiguousarray(T @ np.linalg.inv(self.end_to_flange))
+        if self.track_axis is not None:
+            return self._track_solutions(Te)
         per_solver = [self._solve_one(solver, Te) for solver in self._solvers]
         return np.concatenate(per_solver, axis=1)
 
-    def _solve_one(self, solver, Te) -> np.ndarray:
+    def _track_solutions(self, Te) -> np.ndarray:
+        """(P, K·R, dof) the arm's solutions at each of the K track positions: the arm on the track at v
+        reaches T where the arm alone reaches T moved back by v along the track."""
+        v = np.asarray(self.locked_values)
+        moved = np.repeat(Te[:, None], len(v), axis=1)
+        moved[..., :3, 3] -= v[None, :, None] * self.track_axis
+        Q = self._solve_one(self._solvers[0], np.ascontiguousarray(moved.reshape(-1, 4, 4)), self.dof - 1)
+        n, R = len(Te), Q.shape[1]
+        Q = Q.reshape(n, len(v) * R, self.dof - 1)
+        track = np.broadcast_to(np.repeat(v, R)[None, :, None], (n, len(v) * R, 1)).copy()
+        track[np.isnan(Q[..., :1])] = np.nan
+        k = self.locked_joint
+        return np.concatenate([Q[..., :k], track, Q[..., k:]], axis=-1)
+
+    def _solve_one(self, solver, Te, dof: int | None = None) -> np.ndarray:
         """(P, R, dof) one EAIK solver's distinct exact solutions, wrapped to [-π, π), NaN rows for none."""
+        dof = self.dof if dof is None else dof
         sols = solver.IK_batched(Te, self.num_threads)
-        Qs = [np.asarray(s.Q, dtype=float).reshape(-1, self.dof) for s in sols]
+        Qs = [np.asarray(s.Q, dtype=float).reshape(-1, dof) for s in sols]
         counts = np.array([len(q) for q in Qs], dtype=int)
         if not counts.any():
-            return np.full((len(Te), 0, self.dof), np.nan)
+            return np.full((len(Te), 0, dof), np.nan)
         Q = np.concatenate(Qs)
         owner = np.repeat(np.arange(len(Te)), counts)
         finite = np.isfinite(Q).all(axis=1)
@@ -197,7 +241,7 @@ class AnalyticIK:
         ls = np.flatnonzero(~ok & finite)
         if ls.size:  # at singular poses EAIK flags exact solutions least-squares too
             ok[ls] = _pose_error(_poe(self.H, self.P, Q[ls]), Te[owner[ls]]) < EXACT_TOL
-        return _drop_duplicates(_scatter(_wrap(Q[ok]), owner[ok], len(Te), self.dof))
+        return _drop_duplicates(_scatter(_wrap(Q[ok]), owner[ok], len(Te), dof))
 
 
 def _chain_description(m, chain, base_id, flange_id):
@@ -219,6 +263,15 @@ def _chain_description(m, chain, base_id, flange_id):
     E0[:3, 3] = P.sum(axis=0)
     flange = (base.inverse() * data.oMf[flange_id]).homogeneous
     return H, P, np.linalg.inv(E0) @ flange
+
+
+def _track_axis(m, joint: int, base_id: int) -> np.ndarray:
+    """The unit direction (base frame) a prismatic joint moves along, at q = 0."""
+    data = m.createData()
+    pin.computeJointJacobians(m, data, np.zeros(m.nq))
+    pin.updateFramePlacements(m, data)
+    a = data.oMf[base_id].rotation.T @ data.J[:3, m.joints[joint].idx_v]
+    return a / np.linalg.norm(a)
 
 
 def _rot(h, q):
@@ -281,18 +334,22 @@ def _drop_duplicates(Q) -> np.ndarray:
     return Q
 
 
-def _limit_copies(Q, lower, upper) -> np.ndarray:
+def _limit_copies(Q, lower, upper, linear=None) -> np.ndarray:
     """Every 2π shift of each solution (P,R,dof; NaN rows ignored) that fits within [lower, upper], packed
-    per pose, NaN-padded. Joints without finite limits stay in [-π, π)."""
+    per pose, NaN-padded. Joints without finite limits stay in [-π, π); ``linear`` joints (metres) are
+    kept as they are when within their limits."""
     P, _, dof = Q.shape
+    linear = np.zeros(dof, bool) if linear is None else np.asarray(linear, bool)
     finite = np.isfinite(lower) & np.isfinite(upper)
     lo, hi = np.where(finite, lower, -np.pi), np.where(finite, upper, np.pi)
     owner, slot = np.nonzero(np.isfinite(Q).all(axis=-1))
     q = Q[owner, slot]
     # the smallest representative of each angle at or above the lower limit, and how many 2π shifts fit
     r = q - lo + _LIMIT_TOL
-    first = lo + r - TWO_PI * np.floor(r / TWO_PI) - _LIMIT_TOL
+    first = np.where(linear, q, lo + r - TWO_PI * np.floor(r / TWO_PI) - _LIMIT_TOL)
     n = np.where(finite, np.maximum(np.floor((hi + _LIMIT_TOL - first) / TWO_PI).astype(int) + 1, 0), 1)
+    inside = (q >= lo - _LIMIT_TOL) & (q <= hi + _LIMIT_TOL)
+    n = np.where(linear, inside.astype(int), n)
     # a range of exactly one turn holds -π and π alike: one joint position, not a second configuration
     n = np.where(hi - lo <= TWO_PI + _ONE_TURN_TOL, np.minimum(n, 1), n)
     total = n.prod(axis=1)

@@ -4,7 +4,7 @@ analytic IK. A ``Robot`` is immutable data; a ``RobotWorker`` holds one thread's
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 
@@ -16,7 +16,14 @@ from .collision_geometry import convex_hulls, meshes_from_files
 from .collision_pairs import DisabledPair, PairSettings, Reason, derive_pairs
 from .errors import InputError
 from .kinematics import AnalyticIK, joint_grid
-from .robots import ROBOTS, RobotDescription, urdf_description
+from .robots import (
+    PAPER_ACCELERATION,
+    PAPER_VELOCITY,
+    ROBOTS,
+    TRACK_ACCELERATION,
+    RobotDescription,
+    urdf_description,
+)
 from .shapes import Shape
 from .tools import Tool
 from .urdf import load_urdf
@@ -62,6 +69,11 @@ class Robot:
         return self.model.nq
 
     @property
+    def joint_names(self) -> tuple[str, ...]:
+        """The names of the joints, in configuration order."""
+        return tuple(self.model.names[j] for j in range(1, self.model.njoints))
+
+    @property
     def flange_name(self) -> str:
         return self.model.frames[self.flange_frame].name
 
@@ -90,8 +102,12 @@ class Robot:
 
     def ik(self, step: float | None = None) -> AnalyticIK:
         """The analytic IK of the flange; a 7-DoF arm's locked joint takes the values of the grid of
-        ``step`` within its limits (the same discretisation as the free DoF)."""
+        ``step`` within its limits (the same discretisation as the free DoF), a linear track's the grid of
+        the description's ``track_step`` (m)."""
         desc = self.description
+        track = prismatic_joints(self.model)
+        if desc.locked_joint is None and len(track) == 1 and self.dof == 7:
+            return self._track_ik
         if desc.locked_joint is None:
             return self._ik6
         if step is None:
@@ -100,6 +116,20 @@ class Robot:
             )
         k = desc.locked_joint
         values = joint_grid(self.lower[k], self.upper[k], step)
+        return AnalyticIK(
+            self.model,
+            self.model.frames[self.base_frame].name,
+            self.flange_name,
+            name=self.name,
+            locked_joint=k,
+            locked_values=tuple(values),
+        )
+
+    @cached_property
+    def _track_ik(self) -> AnalyticIK:
+        """The IK of a 6R arm on a linear track: the arm's solutions at each ``track_step`` (m) position."""
+        (k,) = prismatic_joints(self.model)
+        values = joint_grid(self.lower[k], self.upper[k], self.description.track_step)
         return AnalyticIK(
             self.model,
             self.model.frames[self.base_frame].name,
@@ -158,6 +188,7 @@ class Robot:
                 reach += link[j]
                 best = max(best, reach + radius[j])
             w[m.joints[k].idx_q] = best
+        w[prismatic_joints(m)] = 1.0  # a track's step moves every point by exactly that distance
         return w
 
     def with_obstacles(self, obstacles) -> Robot:
@@ -292,6 +323,14 @@ def load_robot(
     )
 
 
+def rederived(robot: Robot, settings: PairSettings) -> Robot:
+    """``robot`` with its unchecked pairs derived afresh with ``settings`` (any SRDF it had set aside)."""
+    desc = replace(robot.description, srdf=None, pair_settings=settings)
+    return assemble(
+        desc, robot.tool, robot.obstacles, robot.velocity, robot.acceleration, robot.home, robot.base
+    )
+
+
 def _removed(name: str, desc: RobotDescription) -> bool:
     return any(name.startswith(p) for p in desc.removed_geometries)
 
@@ -359,8 +398,12 @@ def assemble(desc: RobotDescription, tool: Tool, obstacles, velocity, accelerati
     _add_collision_pairs(model, cmodel, desc, _link_of_joint(model, flange.parentJoint))
 
     nq = model.nq
-    vel = joint_vector(velocity, f"{what}: velocity", nq)
-    acc = joint_vector(acceleration, f"{what}: acceleration", nq)
+    vel = joint_vector(_limits(model, velocity, PAPER_VELOCITY, model.velocityLimit), f"{what}: velocity", nq)
+    acc = joint_vector(
+        _limits(model, acceleration, PAPER_ACCELERATION, np.full(nq, TRACK_ACCELERATION)),
+        f"{what}: acceleration",
+        nq,
+    )
     lower, upper = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
     home = (lower + upper) / 2 if len(home) == 0 else np.asarray(home, dtype=float)
     if home.shape != (nq,) or not np.isfinite(home).all():
@@ -393,16 +436,45 @@ def assemble(desc: RobotDescription, tool: Tool, obstacles, velocity, accelerati
     return robot
 
 
+def prismatic_joints(model: pin.Model) -> list[int]:
+    """Configuration indices of the model's prismatic joints (a linear track)."""
+    return [
+        model.joints[j].idx_q for j in range(1, model.njoints) if "JointModelP" in model.joints[j].shortname()
+    ]
+
+
+def _limits(model: pin.Model, given, revolute_default, prismatic_default) -> np.ndarray:
+    """Per-joint limits: ``given`` for every joint, or for the revolute ones alone (a track's prismatic joint
+    then takes ``prismatic_default``); none given: ``revolute_default`` for a 6R arm (on a track or not),
+    else the URDF's (``prismatic_default`` where the URDF gives none)."""
+    given = np.asarray(given, float).ravel()
+    linear = np.zeros(model.nq, bool)
+    linear[prismatic_joints(model)] = True
+    if len(given) == model.nq:
+        return given
+    if len(given) == 0 and (~linear).sum() == len(revolute_default):
+        given = np.asarray(revolute_default, float)
+    elif len(given) == 0:
+        return np.where(prismatic_default > 0, prismatic_default, 1.0)
+    if len(given) != (~linear).sum() or not linear.any():
+        return given  # joint_vector reports the count
+    out = np.asarray(prismatic_default, float).copy()
+    out[~linear] = given
+    return out
+
+
 def _derived_pairs(model, cmodel, desc: RobotDescription, home, lower, upper) -> tuple[DisabledPair, ...]:
     """Remove from ``cmodel`` the pairs that need no check (link pairs only without an SRDF; obstacles a
     link rests on always) and report on stderr those in contact at home."""
     groups = [_group(model, g) for g in cmodel.geometryObjects]
     pairs = derive_pairs(model, cmodel, groups, home, lower, upper, links=desc.srdf is None,
-                         settings=PairSettings(margin=CONTACT_MARGIN))  # fmt: skip
+                         settings=replace(desc.pair_settings, margin=CONTACT_MARGIN))  # fmt: skip
     off = {frozenset((p.first, p.second)) for p in pairs}
-    for cp in list(cmodel.collisionPairs):
-        if frozenset((groups[cp.first], groups[cp.second])) in off:
-            cmodel.removeCollisionPair(cp)
+    keep = [(cp.first, cp.second) for cp in cmodel.collisionPairs]
+    keep = [(i, j) for i, j in keep if frozenset((groups[i], groups[j])) not in off]
+    cmodel.removeAllCollisionPairs()
+    for i, j in keep:
+        cmodel.addCollisionPair(pin.CollisionPair(i, j))
     touching = [f"{p.first}–{p.second}" for p in pairs if p.reason in (Reason.DEFAULT, Reason.RESTING)]
     if touching:
         _note(f"robot {desc.name}: not checked, in contact at home: {', '.join(touching)}")

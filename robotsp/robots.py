@@ -12,13 +12,21 @@ from pathlib import Path
 
 import numpy as np
 
+from .collision_pairs import PairSettings
+from .errors import InputError
 from .paths import data_dir, example_robot_data_share
 from .registry import Registry
 from .tools import Tool, pistol_drill, side_drill
+from .validate import number
 
 #: The paper's experimental joint limits (its Denso VS060 runs), the default for every 6-DoF arm.
 PAPER_VELOCITY = (1.0, 0.7, 0.7, 1.0, 0.7, 1.57)  # rad/s
 PAPER_ACCELERATION = (5.0, 4.25, 4.25, 5.25, 6.0, 8.0)  # rad/s²
+#: m: the step of a linear track's positions tried for each target (its IK runs at each); ``track_step``
+#: of a description or a cell's robot overrides it
+DEFAULT_TRACK_STEP = 0.25
+#: m/s²: a linear track's acceleration limit when none is given (a URDF gives velocities only)
+TRACK_ACCELERATION = 1.0
 
 
 class Source(Enum):
@@ -46,7 +54,9 @@ class RobotDescription:
     prefixes of collision geometries that are not bodies or that the tool replaces; ``disabled_pairs``
     are link pairs never checked beyond the SRDF's; ``standing_links`` touch the floor by design;
     ``convex`` replaces mesh collision geometry by its convex hulls (fast, conservative); a 7-DoF arm
-    names its ``locked_joint`` (a configuration index) which is discretised like the free DoF."""
+    names its ``locked_joint`` (a configuration index) which is discretised like the free DoF; a linear
+    track (one prismatic joint before the arm) is discretised every ``track_step`` metres; without an SRDF
+    the pairs left unchecked are derived with ``pair_settings``."""
 
     name: str
     urdf: str
@@ -66,6 +76,8 @@ class RobotDescription:
     standing_links: tuple[str, ...] = ()
     convex: bool = False
     locked_joint: int | None = None
+    track_step: float = DEFAULT_TRACK_STEP
+    pair_settings: PairSettings = PairSettings()
     summary: str = field(default="", compare=False)
     display_name: str = field(default="", compare=False)
 
@@ -195,16 +207,32 @@ def urdf_description(
     acceleration=None,
     tool: Tool | None = None,
     name: str | None = None,
+    xacro_args: dict | None = None,
+    track_step: float = DEFAULT_TRACK_STEP,
 ) -> RobotDescription:
-    """A description of a user's arm from its URDF file (paths as given). ``base_frame`` defaults to the
-    URDF's root link, ``home`` to the middle of the joint ranges, the limits to the paper's."""
-    path = Path(urdf)
+    """A description of a user's arm from its URDF file (paths as given; a ``.xacro`` file expanded with
+    ``xacro_args``). ``base_frame`` defaults to the URDF's root link, ``home`` to the middle of the joint
+    ranges, the limits to the paper's (a track's velocity to its URDF's, acceleration TRACK_ACCELERATION);
+    package folders found above the URDF are recorded, so every reader resolves the same meshes."""
+    from .urdf import expand_xacro, found_packages, is_xacro
+
+    source = Path(urdf)
+    path = expand_xacro(source, xacro_args, package_dirs) if is_xacro(source) else source
+    if xacro_args and not is_xacro(source):
+        raise InputError(f"robot {source}: xacro arguments given for a file that is not a .xacro")
+    packages = ()
+    if path.is_file():
+        xml = path.read_text(errors="replace")
+        packages = tuple((k, str(v)) for k, v in found_packages(xml, path, (), package_dirs).items())
+    label = name or source.name.split(".")[0]
     return RobotDescription(
-        name=name or path.stem, urdf=str(path), source=Source.FILES, base_frame=base_frame, flange=flange,
+        name=label, urdf=str(path), source=Source.FILES, base_frame=base_frame, flange=flange,
         home=() if home is None else tuple(float(v) for v in np.ravel(home)), tool=tool or side_drill(),
-        srdf=None if srdf is None else str(srdf), package_roots=tuple(str(d) for d in package_dirs),
-        velocity=PAPER_VELOCITY if velocity is None else tuple(velocity),
-        acceleration=PAPER_ACCELERATION if acceleration is None else tuple(acceleration), convex=True,
-        summary=f"{path.name} (a user's URDF)",
-        display_name=name or path.stem,
+        srdf=None if srdf is None else str(srdf), packages=packages,
+        package_roots=tuple(str(d) for d in package_dirs),
+        velocity=() if velocity is None else tuple(velocity),
+        acceleration=() if acceleration is None else tuple(acceleration), convex=True,
+        track_step=number(track_step, f"robot {label}: track_step (m)", low=0.0, low_open=True),
+        summary=f"{source.name} (a user's URDF)",
+        display_name=label,
     )  # fmt: skip
