@@ -46,9 +46,9 @@ BUILTIN_TOOLS = {"side_drill": side_drill, "pistol_drill": pistol_drill}
 _TOP_KEYS = ("name", "robot", "base", "tool", "obstacles", "standoff", "free_dof", "clearance")
 _ROBOT_KEYS = (
     "name", "urdf", "flange", "srdf", "package_dirs", "base_frame", "velocity", "acceleration", "home",
-    "standing_links",
+    "standing_links", "xacro_args", "track_step",
 )  # fmt: skip
-_URDF_ONLY = ("flange", "srdf", "package_dirs", "base_frame")
+_URDF_ONLY = ("flange", "srdf", "package_dirs", "base_frame", "xacro_args", "track_step")
 _TOOL_KEYS = ("name", "tcp", "shapes", "reference_angle")
 _POSE_KEYS = ("xyz", "rpy", "quat")
 _KINDS = tuple(k.value for k in ShapeKind)
@@ -218,6 +218,7 @@ def _arm(options: dict, obstacles, tool: Tool | None, base: np.ndarray) -> Robot
         desc = urdf_description(
             options["urdf"], options["flange"], srdf=options.get("srdf"),
             package_dirs=options.get("package_dirs", ()), base_frame=options.get("base_frame", ""),
+            **{k: options[k] for k in ("xacro_args", "track_step") if k in options},
         )  # fmt: skip
         if standing is None:
             standing = _root_links(desc.urdf_path)
@@ -407,6 +408,19 @@ def _robot(spec, folder: Path) -> dict:
         ]
         if "base_frame" in m:
             out["base_frame"] = _frame(m["base_frame"], "robot.base_frame")
+        args = m.get("xacro_args", {})
+        if not isinstance(args, dict) or not all(
+            isinstance(v, (str, int, float, bool)) for v in args.values()
+        ):
+            raise InputError(
+                f"robot.xacro_args: expected a mapping of argument names to values, got {args!r}"
+            )
+        if args:
+            out["xacro_args"] = {
+                str(k): str(v).lower() if isinstance(v, bool) else str(v) for k, v in args.items()
+            }
+        if "track_step" in m:
+            out["track_step"] = _number(m["track_step"], "robot.track_step", positive=True)
     for k in ("velocity", "acceleration", "home"):
         if k in m:
             out[k] = _numbers(m[k], f"robot.{k}", positive=k != "home")
