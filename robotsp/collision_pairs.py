@@ -5,8 +5,9 @@ Without an SRDF, a link pair is not checked when the links are adjacent (joined 
 without geometry), in contact at home ("default"), or in collision in at least ``always_fraction`` of a
 seeded sample of configurations within the limits ("always"); pairs never in collision over the sample
 ("never") are skipped only when asked, as MoveIt does, since a sample can miss a rare collision. An
-obstacle a link rests on at home (a floor, a base plate, a pedestal) is not checked against that link when
-the link is fixed to the world or stays in contact over the whole sample. Deterministic: the sample is
+obstacle a link rests on at home (a floor, a base plate, a pedestal: in contact, sunk in no deeper than
+RESTING_DEPTH) is not checked against that link when the link is fixed to the world or stays in contact over
+the whole sample. Deterministic: the sample is
 drawn from ``seed``."""
 
 from __future__ import annotations
@@ -27,6 +28,10 @@ from .validate import integer, number
 DEFAULT_SAMPLES = 1000
 #: a pair colliding in at least this fraction of the sample is "always" in collision (MoveIt's 95 %)
 ALWAYS_FRACTION = 0.95
+
+
+#: m: a link rests on an obstacle it touches at home when it sinks into it no deeper than this
+RESTING_DEPTH = 5e-3
 
 
 class Reason(Enum):
@@ -92,6 +97,17 @@ def _collisions(model, cmodel, pairs, Q, margin: float) -> np.ndarray:
     return out
 
 
+def _distances(model, cmodel, pairs, q) -> np.ndarray:
+    """Signed distances (m, negative when they overlap) of the geometry pairs (i, j) at q."""
+    cm = cmodel.copy()
+    cm.removeAllCollisionPairs()
+    for i, j in pairs:
+        cm.addCollisionPair(pin.CollisionPair(int(i), int(j)))
+    gdata = cm.createData()
+    pin.computeDistances(model, model.createData(), cm, gdata, np.asarray(q, float))
+    return np.array([r.min_distance for r in gdata.distanceResults])
+
+
 def _adjacent(model, cmodel, i: int, j: int) -> bool:
     """Whether geometries i and j hang on joints joined directly (through joints carrying no geometry)."""
     carrying = {g.parentJoint for g in cmodel.geometryObjects}
@@ -133,6 +149,9 @@ def derive_pairs(
         if hit:
             disable(i, j, Reason.DEFAULT)
     touching = [p for p, hit in zip(resting, at_home[len(open_pairs) :]) if hit]
+    if touching:  # resting on, not sunk into: a link inside an obstacle is a collision
+        depth = _distances(model, cmodel, touching, home[0])
+        touching = [p for p, d in zip(touching, depth) if d >= -RESTING_DEPTH]
     fixed = [p for p in touching if cmodel.geometryObjects[p[is_obstacle[p[0]]]].parentJoint == 0]
     for i, j in fixed:
         disable(i, j, Reason.RESTING)

@@ -433,6 +433,9 @@ def assemble(desc: RobotDescription, tool: Tool, obstacles, velocity, accelerati
         raise InputError(f"{what}: home {home.tolist()} is outside the joint limits")
     if robot.worker().in_collision(home)[0]:
         raise InputError(f"{what}: home {home.tolist()} is in collision: {colliding_pairs(robot, home)}")
+    touching = [f"{p.first}–{p.second}" for p in unchecked if p.reason in (Reason.DEFAULT, Reason.RESTING)]
+    if touching:
+        _note(f"robot {desc.name}: not checked, in contact at home: {', '.join(touching)}")
     return robot
 
 
@@ -465,7 +468,7 @@ def _limits(model: pin.Model, given, revolute_default, prismatic_default) -> np.
 
 def _derived_pairs(model, cmodel, desc: RobotDescription, home, lower, upper) -> tuple[DisabledPair, ...]:
     """Remove from ``cmodel`` the pairs that need no check (link pairs only without an SRDF; obstacles a
-    link rests on always) and report on stderr those in contact at home."""
+    link rests on always)."""
     groups = [_group(model, g) for g in cmodel.geometryObjects]
     pairs = derive_pairs(model, cmodel, groups, home, lower, upper, links=desc.srdf is None,
                          settings=replace(desc.pair_settings, margin=CONTACT_MARGIN))  # fmt: skip
@@ -475,9 +478,6 @@ def _derived_pairs(model, cmodel, desc: RobotDescription, home, lower, upper) ->
     cmodel.removeAllCollisionPairs()
     for i, j in keep:
         cmodel.addCollisionPair(pin.CollisionPair(i, j))
-    touching = [f"{p.first}–{p.second}" for p in pairs if p.reason in (Reason.DEFAULT, Reason.RESTING)]
-    if touching:
-        _note(f"robot {desc.name}: not checked, in contact at home: {', '.join(touching)}")
     return pairs
 
 

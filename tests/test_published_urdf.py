@@ -10,8 +10,8 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
-from published_arm import CELL, published_ur5
 
+from robotsp.bench.published import CELL, published_ur5
 from robotsp.cell import load_cell
 from robotsp.cli import EXIT_BAD_INPUT, EXIT_COMPLETE, main
 from robotsp.collision_pairs import Reason, read_srdf_pairs

@@ -7,7 +7,19 @@ import importlib
 import sys
 import time
 
-SECTIONS = ("pipeline", "layers", "robots", "metrics", "tsp", "step3", "methods", "plus", "scale", "cell")
+SECTIONS = (
+    "pipeline",
+    "layers",
+    "robots",
+    "metrics",
+    "tsp",
+    "step3",
+    "methods",
+    "plus",
+    "scale",
+    "cell",
+    "track",
+)
 
 
 def main(argv=None) -> int:

@@ -1,5 +1,6 @@
-"""A URDF as research cells publish them: example-robot-data's UR5 copied into a folder of its own with mesh
-paths relative to the URDF, no SRDF, and a cell that bolts it on a base plate (an ordinary obstacle)."""
+"""A URDF as research cells publish it, for the benchmarks and tests: example-robot-data's UR5 copied into a
+folder of its own with mesh paths relative to the URDF, no SRDF, and a cell that bolts it on a base plate
+(an ordinary obstacle, not named floor)."""
 
 from __future__ import annotations
 
