@@ -55,7 +55,8 @@ class RobotDescription:
     are link pairs never checked beyond the SRDF's; ``standing_links`` touch the floor by design;
     ``convex`` replaces mesh collision geometry by its convex hulls (fast, conservative); a 7-DoF arm
     names its ``locked_joint`` (a configuration index) which is discretised like the free DoF; a linear
-    track (one prismatic joint before the arm) is discretised every ``track_step`` metres; without an SRDF
+    track (one prismatic joint before the arm) is discretised every ``track_step`` metres; ``revolute``
+    makes continuous joints revolute within ±2π (analytic IK needs one coordinate per joint); without an SRDF
     the pairs left unchecked are derived with ``pair_settings``."""
 
     name: str
@@ -77,13 +78,20 @@ class RobotDescription:
     convex: bool = False
     locked_joint: int | None = None
     track_step: float = DEFAULT_TRACK_STEP
+    revolute: bool = False
     pair_settings: PairSettings = PairSettings()
     summary: str = field(default="", compare=False)
     display_name: str = field(default="", compare=False)
 
     @property
     def urdf_path(self) -> Path:
-        return self.source.root() / self.urdf
+        """The URDF (with ``revolute``, its cached copy whose continuous joints are revolute within ±2π)."""
+        path = self.source.root() / self.urdf
+        if not self.revolute:
+            return path
+        from .urdf import revolute_copy
+
+        return revolute_copy(path, self.package_dirs)
 
     @property
     def srdf_path(self) -> Path | None:
@@ -183,6 +191,22 @@ PANDA = RobotDescription(
     display_name="Franka Panda",
 )
 
+KINOVA = RobotDescription(
+    name="kinova",
+    urdf="example-robot-data/robots/kinova_description/robots/kinova.urdf",
+    source=Source.EXAMPLE_ROBOT_DATA,
+    base_frame="base",
+    flange="j2s6s200_end_effector",
+    home=(),
+    tool=side_drill(),
+    revolute=True,
+    convex=True,
+    # its SRDF lists no pairs: they are derived from the URDF (robotsp.collision_pairs)
+    summary="Kinova Jaco 2 j2s6s200 (example-robot-data; continuous joints within ±2π, pairs derived), "
+    "side drill",
+    display_name="Kinova Jaco 2",
+)
+
 #: the paper's arm: the default of the notebooks and the command line
 DEFAULT_ROBOT = "denso_vs060"
 
@@ -192,6 +216,7 @@ ROBOTS: Registry[RobotDescription] = Registry("robot", [
     _ur("ur10"),
     DENSO_VS060,
     PANDA,
+    KINOVA,
 ])  # fmt: skip
 
 
@@ -214,21 +239,23 @@ def urdf_description(
     ``xacro_args``). ``base_frame`` defaults to the URDF's root link, ``home`` to the middle of the joint
     ranges, the limits to the paper's (a track's velocity to its URDF's, acceleration TRACK_ACCELERATION);
     package folders found above the URDF are recorded, so every reader resolves the same meshes."""
-    from .urdf import expand_xacro, found_packages, is_xacro
+    from .urdf import expand_xacro, found_packages, is_xacro, revolute_copy
 
     source = Path(urdf)
     path = expand_xacro(source, xacro_args, package_dirs) if is_xacro(source) else source
     if xacro_args and not is_xacro(source):
         raise InputError(f"robot {source}: xacro arguments given for a file that is not a .xacro")
-    packages = ()
+    packages, removed = (), ()
     if path.is_file():
+        path = revolute_copy(path, package_dirs)
         xml = path.read_text(errors="replace")
         packages = tuple((k, str(v)) for k, v in found_packages(xml, path, (), package_dirs).items())
+        removed = _off_chain(xml, flange)
     label = name or source.name.split(".")[0]
     return RobotDescription(
         name=label, urdf=str(path), source=Source.FILES, base_frame=base_frame, flange=flange,
         home=() if home is None else tuple(float(v) for v in np.ravel(home)), tool=tool or side_drill(),
-        srdf=None if srdf is None else str(srdf), packages=packages,
+        srdf=None if srdf is None else str(srdf), packages=packages, removed_joints=removed,
         package_roots=tuple(str(d) for d in package_dirs),
         velocity=() if velocity is None else tuple(velocity),
         acceleration=() if acceleration is None else tuple(acceleration), convex=True,
@@ -236,3 +263,18 @@ def urdf_description(
         summary=f"{source.name} (a user's URDF)",
         display_name=label,
     )  # fmt: skip
+
+
+def _off_chain(xml: str, flange: str) -> tuple[str, ...]:
+    """The movable joints of a URDF that do not move ``flange`` (a gripper's fingers): held at their neutral
+    position, so the arm is the chain from its base to the flange."""
+    import pinocchio as pin
+
+    try:
+        model = pin.buildModelFromXML(xml)
+    except (ValueError, RuntimeError):
+        return ()  # reported when the robot is loaded
+    if not model.existFrame(flange):
+        return ()
+    chain = set(model.supports[model.frames[model.getFrameId(flange)].parentJoint])
+    return tuple(model.names[j] for j in range(1, model.njoints) if j not in chain)

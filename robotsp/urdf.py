@@ -11,6 +11,7 @@ absolute, so every reader of the file sees the same robot."""
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import re
 import xml.etree.ElementTree as ET
@@ -170,6 +171,37 @@ def expand_xacro(path, args: dict | None = None, package_dirs=()) -> Path:
     tmp.write_text(xml)
     tmp.replace(out)
     return out
+
+
+def _cached(path: Path, xml: str, tag: str) -> Path:
+    """``xml`` written once into ``cache_dir()`` under a name keyed by its content."""
+    out = (
+        cache_dir() / f"{path.name.split('.')[0]}-{tag}-{hashlib.sha256(xml.encode()).hexdigest()[:16]}.urdf"
+    )
+    if not out.is_file():
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = out.with_suffix(f".tmp{os.getpid()}")
+        tmp.write_text(xml)
+        tmp.replace(out)
+    return out
+
+
+def revolute_copy(path, package_dirs=()) -> Path:
+    """``path`` itself, or, when it has continuous joints (two coordinates each in Pinocchio, which analytic
+    IK cannot take), a cached copy where they are revolute within ±2π, meshes resolved to absolute paths."""
+    path = Path(path)
+    xml = _read(path, path.stem)
+    if not re.search(r"type\s*=\s*[\"']continuous[\"']", xml):
+        return path
+    root = ET.fromstring(resolve_packages(path, {}, path.stem, package_dirs))
+    for joint in root.findall("joint"):
+        if joint.get("type") == "continuous":
+            joint.set("type", "revolute")
+            limit = joint.find("limit")
+            limit = ET.SubElement(joint, "limit", effort="0", velocity="0") if limit is None else limit
+            limit.set("lower", f"{-2 * math.pi:.9f}")
+            limit.set("upper", f"{2 * math.pi:.9f}")
+    return _cached(path, ET.tostring(root, encoding="unicode"), "revolute")
 
 
 def load_urdf(
