@@ -412,7 +412,7 @@ def comparison_benchmark(
 
 
 def robots_benchmark(
-    robots: Sequence[str] = ("denso_vs060", "ur5", "ur10", "panda"),
+    robots: Sequence[str] = ("denso_vs060", "ur3", "ur5", "ur10", "panda", "kinova"),
     divisors: Sequence[int] = DIVISORS,
     *,
     n: int = 245,

@@ -1,6 +1,6 @@
 """A URDF as research cells publish it, for the benchmarks and tests: example-robot-data's UR5 copied into a
-folder of its own with mesh paths relative to the URDF, no SRDF, and a cell that bolts it on a base plate
-(an ordinary obstacle, not named floor)."""
+folder of its own (its joint-limited URDF) with mesh paths relative to the URDF, no SRDF, and a cell that
+bolts it on a base plate (an ordinary obstacle, not named floor)."""
 
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ def published_ur5(folder: Path, *, package: str | None = None) -> Path:
     (root / "meshes").mkdir()
     for stl in (share / UR / "meshes/ur5/collision").glob("*.stl"):
         shutil.copy(stl, root / "meshes" / stl.name)
-    xml = (share / UR / "urdf/ur5_robot.urdf").read_text()
+    xml = (share / UR / "urdf/ur5_joint_limited_robot.urdf").read_text()
     prefix = "../meshes/" if package is None else f"package://{package}/meshes/"
     xml = re.sub(r"package://example-robot-data/robots/ur_description/meshes/ur5/(collision|visual)/"
                  r"(\w+)\.(stl|dae)", lambda m: f"{prefix}{m.group(2)}.stl", xml)  # fmt: skip
