@@ -3,7 +3,8 @@ analytic IK. A ``Robot`` is immutable data; a ``RobotWorker`` holds one thread's
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import sys
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
 
@@ -12,9 +13,17 @@ import numpy as np
 import pinocchio as pin
 
 from .collision_geometry import convex_hulls, meshes_from_files
+from .collision_pairs import DisabledPair, PairSettings, Reason, derive_pairs
 from .errors import InputError
 from .kinematics import AnalyticIK, joint_grid
-from .robots import ROBOTS, RobotDescription, urdf_description
+from .robots import (
+    PAPER_ACCELERATION,
+    PAPER_VELOCITY,
+    ROBOTS,
+    TRACK_ACCELERATION,
+    RobotDescription,
+    urdf_description,
+)
 from .shapes import Shape
 from .tools import Tool
 from .urdf import load_urdf
@@ -53,12 +62,18 @@ class Robot:
     tool: Tool
     obstacles: tuple[Shape, ...] = ()
     base: np.ndarray = field(default_factory=lambda: np.eye(4))
+    unchecked: tuple[DisabledPair, ...] = ()
     #: bodies closer than this (m) count as colliding in every check robotsp plans with
     contact_margin: float = CONTACT_MARGIN
 
     @property
     def dof(self) -> int:
         return self.model.nq
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """The names of the joints, in configuration order."""
+        return tuple(self.model.names[j] for j in range(1, self.model.njoints))
 
     @property
     def flange_name(self) -> str:
@@ -89,8 +104,12 @@ class Robot:
 
     def ik(self, step: float | None = None) -> AnalyticIK:
         """The analytic IK of the flange; a 7-DoF arm's locked joint takes the values of the grid of
-        ``step`` within its limits (the same discretisation as the free DoF)."""
+        ``step`` within its limits (the same discretisation as the free DoF), a linear track's the grid of
+        the description's ``track_step`` (m)."""
         desc = self.description
+        track = prismatic_joints(self.model)
+        if desc.locked_joint is None and len(track) == 1 and self.dof == 7:
+            return self._track_ik
         if desc.locked_joint is None:
             return self._ik6
         if step is None:
@@ -99,6 +118,20 @@ class Robot:
             )
         k = desc.locked_joint
         values = joint_grid(self.lower[k], self.upper[k], step)
+        return AnalyticIK(
+            self.model,
+            self.model.frames[self.base_frame].name,
+            self.flange_name,
+            name=self.name,
+            locked_joint=k,
+            locked_values=tuple(values),
+        )
+
+    @cached_property
+    def _track_ik(self) -> AnalyticIK:
+        """The IK of a 6R arm on a linear track: the arm's solutions at each ``track_step`` (m) position."""
+        (k,) = prismatic_joints(self.model)
+        values = joint_grid(self.lower[k], self.upper[k], self.description.track_step)
         return AnalyticIK(
             self.model,
             self.model.frames[self.base_frame].name,
@@ -157,6 +190,7 @@ class Robot:
                 reach += link[j]
                 best = max(best, reach + radius[j])
             w[m.joints[k].idx_q] = best
+        w[prismatic_joints(m)] = 1.0  # a track's step moves every point by exactly that distance
         return w
 
     def with_obstacles(self, obstacles) -> Robot:
@@ -294,6 +328,14 @@ def load_robot(
     )
 
 
+def rederived(robot: Robot, settings: PairSettings) -> Robot:
+    """``robot`` with its unchecked pairs derived afresh with ``settings`` (any SRDF it had set aside)."""
+    desc = replace(robot.description, srdf=None, pair_settings=settings)
+    return assemble(
+        desc, robot.tool, robot.obstacles, robot.velocity, robot.acceleration, robot.home, robot.base
+    )
+
+
 def _removed(name: str, desc: RobotDescription) -> bool:
     return any(name.startswith(p) for p in desc.removed_geometries)
 
@@ -302,7 +344,7 @@ def _urdf_text(desc: RobotDescription) -> str:
     """The URDF with its mapped ``package://`` prefixes resolved (the file itself is left as it is)."""
     from .urdf import resolve_packages
 
-    return resolve_packages(desc.urdf_path, desc.package_map, desc.name)
+    return resolve_packages(desc.urdf_path, desc.package_map, desc.name, desc.package_dirs)
 
 
 def assemble(
@@ -366,12 +408,19 @@ def assemble(
     _add_collision_pairs(model, cmodel, desc, _link_of_joint(model, flange.parentJoint))
 
     nq = model.nq
-    vel = joint_vector(velocity, f"{what}: velocity", nq)
-    acc = joint_vector(acceleration, f"{what}: acceleration", nq)
+    vel = joint_vector(_limits(model, velocity, PAPER_VELOCITY, model.velocityLimit), f"{what}: velocity", nq)
+    acc = joint_vector(
+        _limits(model, acceleration, PAPER_ACCELERATION, np.full(nq, TRACK_ACCELERATION)),
+        f"{what}: acceleration",
+        nq,
+    )
     lower, upper = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
     home = (lower + upper) / 2 if len(home) == 0 else np.asarray(home, dtype=float)
     if home.shape != (nq,) or not np.isfinite(home).all():
         raise InputError(f"{what}: home must have {nq} finite values, got {home.tolist()}")
+    if not (home >= lower - 1e-9).all() or not (home <= upper + 1e-9).all():
+        raise InputError(f"{what}: home {home.tolist()} is outside the joint limits")
+    unchecked = _derived_pairs(model, cmodel, desc, home, lower, upper)
     robot = Robot(
         desc.name,
         desc,
@@ -388,11 +437,15 @@ def assemble(
         tool,
         tuple(obstacles),
         base,
+        unchecked,
     )
     if not robot.within_limits(home)[0]:
         raise InputError(f"{what}: home {home.tolist()} is outside the joint limits")
     if robot.worker().in_collision(home)[0]:
         raise InputError(f"{what}: home {home.tolist()} is in collision: {colliding_pairs(robot, home)}")
+    touching = [f"{p.first}–{p.second}" for p in unchecked if p.reason in (Reason.DEFAULT, Reason.RESTING)]
+    if touching:
+        _note(f"robot {desc.name}: not checked, in contact at home: {', '.join(touching)}")
     return robot
 
 
@@ -412,6 +465,58 @@ def _narrow(model: pin.Model, limits, what: str) -> None:
     if np.any(lo > hi):
         raise InputError(f"{what}: joint limits {lo.tolist()}…{hi.tolist()} leave no range within the URDF's")
     model.lowerPositionLimit, model.upperPositionLimit = lo, hi
+
+
+def prismatic_joints(model: pin.Model) -> list[int]:
+    """Configuration indices of the model's prismatic joints (a linear track)."""
+    return [
+        model.joints[j].idx_q for j in range(1, model.njoints) if "JointModelP" in model.joints[j].shortname()
+    ]
+
+
+def _limits(model: pin.Model, given, revolute_default, prismatic_default) -> np.ndarray:
+    """Per-joint limits: ``given`` for every joint, or for the revolute ones alone (a track's prismatic joint
+    then takes ``prismatic_default``); none given: ``revolute_default`` for a 6R arm (on a track or not),
+    else the URDF's (``prismatic_default`` where the URDF gives none)."""
+    given = np.asarray(given, float).ravel()
+    linear = np.zeros(model.nq, bool)
+    linear[prismatic_joints(model)] = True
+    if len(given) == model.nq:
+        return given
+    if len(given) == 0 and (~linear).sum() == len(revolute_default):
+        given = np.asarray(revolute_default, float)
+    elif len(given) == 0:
+        return np.where(prismatic_default > 0, prismatic_default, 1.0)
+    if len(given) != (~linear).sum() or not linear.any():
+        return given  # joint_vector reports the count
+    out = np.asarray(prismatic_default, float).copy()
+    out[~linear] = given
+    return out
+
+
+def _derived_pairs(model, cmodel, desc: RobotDescription, home, lower, upper) -> tuple[DisabledPair, ...]:
+    """Remove from ``cmodel`` the pairs that need no check (link pairs only without an SRDF; obstacles a
+    link rests on always)."""
+    groups = [_group(model, g) for g in cmodel.geometryObjects]
+    pairs = derive_pairs(model, cmodel, groups, home, lower, upper, links=desc.srdf is None,
+                         settings=replace(desc.pair_settings, margin=CONTACT_MARGIN))  # fmt: skip
+    off = {frozenset((p.first, p.second)) for p in pairs}
+    keep = [(cp.first, cp.second) for cp in cmodel.collisionPairs]
+    keep = [(i, j) for i, j in keep if frozenset((groups[i], groups[j])) not in off]
+    cmodel.removeAllCollisionPairs()
+    for i, j in keep:
+        cmodel.addCollisionPair(pin.CollisionPair(i, j))
+    return pairs
+
+
+_NOTED: set[str] = set()
+
+
+def _note(message: str) -> None:
+    """One line on stderr, once per process."""
+    if message not in _NOTED:
+        _NOTED.add(message)
+        print(f"robotsp: note: {message}", file=sys.stderr)
 
 
 def _place(model: pin.Model, cmodel: pin.GeometryModel, base: pin.SE3) -> None:
@@ -456,7 +561,7 @@ def _group(model, g) -> str:
 
 def _add_collision_pairs(model, cmodel, desc: RobotDescription, tool_link: str) -> None:
     """All pairs between bodies of different groups, minus the SRDF's and the description's disabled link
-    pairs, links on the same joint, obstacle pairs, and the tool against the link it is bolted to; the
+    pairs, links on the same joint, obstacle pairs, and the tool against the links fixed to the flange; the
     floor is not checked against the links that stand on it."""
     groups = [_group(model, g) for g in cmodel.geometryObjects]
     joints = [g.parentJoint for g in cmodel.geometryObjects]
@@ -470,10 +575,9 @@ def _add_collision_pairs(model, cmodel, desc: RobotDescription, tool_link: str) 
                 continue
             if a.startswith(OBSTACLE_PREFIX) and b.startswith(OBSTACLE_PREFIX):
                 continue
-            if joints[i] == joints[j] and not (
-                {a, b} & {TOOL_GROUP} or a.startswith(OBSTACLE_PREFIX) or b.startswith(OBSTACLE_PREFIX)
-            ):  # links fixed to each other
-                continue
+            obstacle = a.startswith(OBSTACLE_PREFIX) or b.startswith(OBSTACLE_PREFIX)
+            if joints[i] == joints[j] and not obstacle:
+                continue  # links fixed to each other, or the tool and a link fixed to the flange
             cmodel.addCollisionPair(pin.CollisionPair(i, j))
     if desc.srdf_path is not None:
         if not Path(desc.srdf_path).is_file():

@@ -19,6 +19,7 @@ SECTIONS = (
     "scale",
     "cell",
     "check",
+    "track",
 )
 
 
