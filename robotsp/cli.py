@@ -58,7 +58,7 @@ def _add_task_options(p):
 
 def check_options(args) -> None:
     """Every numeric option finite and in its range (InputError naming the option), before any work."""
-    from .planning import MAX_PLAN_TIME
+    from .planning import MAX_ITERATIONS, MAX_PLAN_TIME
     from .validate import integer, number, positive, seed
 
     if hasattr(args, "seed"):
@@ -73,7 +73,10 @@ def check_options(args) -> None:
     if args.command == "solve":
         if getattr(args, "rounds", None) is not None:
             integer(args.rounds, "--rounds", low=0)
-        number(args.plan_time, "--plan-time (s per leg)", low=0.0, low_open=True, high=MAX_PLAN_TIME)
+        if args.plan_time is not None:
+            number(args.plan_time, "--plan-time (s per leg)", low=0.0, low_open=True, high=MAX_PLAN_TIME)
+        if getattr(args, "plan_iterations", None) is not None:
+            integer(args.plan_iterations, "--plan-iterations", low=1, high=MAX_ITERATIONS)
         number(args.dt, "--dt (s)", low=0.0, low_open=True, high=MAX_DT)
     if args.command == "viz":
         number(args.fps, "--fps", low=0.0, low_open=True, high=MAX_FPS)
@@ -237,21 +240,20 @@ def cmd_solve(args) -> int:
     cell = _cell(args)
     tasks = _load(args, cell)
     robot = cell.robot
-    sol = solve(
-        tasks,
-        robot,
-        method=args.method,
-        step_size=np.radians(args.step_size),
-        metric=args.metric,
-        skip_unreachable=args.skip_unreachable,
-        **_method_options(args),
-    )
-    if not args.no_plan:
-        from .execution import execute
+    from .problem import make_problem
 
-        sol = execute(sol, robot, seed=args.seed, time_limit=args.plan_time)
-        if args.trajectory and sol.complete:
-            outputs[Path(args.trajectory)] = sol.trajectory_csv(args.dt)
+    problem = make_problem(tasks, robot, step_size=np.radians(args.step_size), metric=args.metric,
+                           skip_unreachable=args.skip_unreachable)  # fmt: skip
+    sol = solve(tasks, problem=problem, method=args.method, **_method_options(args))
+    if not args.no_plan:
+        from .planning import PlanBudget
+        from .step3 import Step3Options, plan_motion
+
+        budget = PlanBudget(iterations=args.plan_iterations, time_limit=args.plan_time)
+        step3 = Step3Options(budget=budget, skip_unreachable=args.skip_unreachable)
+        sol = plan_motion(sol, problem, seed=args.seed, options=step3)
+        if args.trajectory and (sol.complete or (args.allow_incomplete and sol.solved and sol.trajectories)):
+            outputs[Path(args.trajectory)] = sol.trajectory_csv(args.dt, partial=args.allow_incomplete)
     if args.html:
         from . import viz
 
@@ -272,12 +274,16 @@ def _report(sol, args) -> int:
     if not sol.solved:
         problems.append(f"{sol.method} stopped without an answer")
     elif sol.failures:
-        problems.append(
-            f"{len(sol.failures)} leg(s) could not be planned "
-            f"(first: {sol.failures[0].start} -> {sol.failures[0].end})"
-        )
+        missing = ", ".join(f"{g.start} -> {g.end}" for g in sol.failures[:10])
+        more = " …" if len(sol.failures) > 10 else ""
+        problems.append(f"{len(sol.failures)} leg(s) could not be planned: {missing}{more}")
     if problems and args.trajectory and not sol.complete:
-        problems.append(f"no trajectory written to {args.trajectory}")
+        written = args.allow_incomplete and sol.solved and any(t is not None for t in sol.trajectories)
+        problems.append(
+            f"the planned legs only written to {args.trajectory}"
+            if written
+            else f"no trajectory written to {args.trajectory}"
+        )
     if sol.skipped:
         rows = list(sol.skipped)
         print(
@@ -350,6 +356,7 @@ def cmd_check(args) -> int:
 def build_parser() -> argparse.ArgumentParser:
     from .methods import METHODS
     from .metrics import METRICS
+    from .planning import RRT_ITERATIONS
     from .tsp import TSP_SOLVERS
 
     p = _Parser(
@@ -392,7 +399,21 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="skip Step 3 (trajectories); --show/--html then animate a stand-in motion",
     )
-    s.add_argument("--plan-time", type=float, default=2.0, metavar="S", help="planning budget per leg (s)")
+    s.add_argument(
+        "--plan-iterations",
+        type=int,
+        default=RRT_ITERATIONS,
+        metavar="N",
+        help=f"RRT-Connect iterations per leg (default {RRT_ITERATIONS}): the same answer on any machine",
+    )
+    s.add_argument(
+        "--plan-time",
+        type=float,
+        default=None,
+        metavar="S",
+        help="an extra wall-clock cap per leg (s; default none): when it strikes, the answer depends on the "
+        "machine",
+    )
     s.add_argument("--trajectory", metavar="CSV", help="write the sampled trajectory here")
     s.add_argument("--dt", type=float, default=0.005, help="trajectory sampling step (s)")
     s.add_argument("--out", metavar="FILE.json", help="write the JSON here instead of stdout")

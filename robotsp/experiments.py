@@ -18,17 +18,18 @@ import pandas as pd
 from tqdm.auto import tqdm
 
 from .errors import InputError
-from .execution import execute
 from .gtsp import LKH_EFFORT
 from .methods import METHODS, solve
 from .metrics import METRICS
 from .paper import DIVISORS, SIZES, step_label
+from .planning import PlanBudget
 from .problem import Problem, make_problem
 from .results import frame, gap
 from .robot import Robot, load_robot
 from .robots import DEFAULT_ROBOT, ROBOTS
 from .scene import default_scene
 from .solution import Solution
+from .step3 import Step3Options, plan_motion
 from .tasks import Tasks, airbus_panel
 from .tsp import TSP_SOLVERS, solve_tsp
 from .validate import optional_positive, positive
@@ -246,8 +247,13 @@ def tsp_benchmark(
 
 def _metric_case(n: int, metric: str, step_size: float, seed: int, plan_time: float, robot: str) -> dict:
     problem, arm = _setup(n, seed, step_size, robot, metric)
-    sol = execute(solve(problem.tasks, problem=problem), arm, seed=seed, time_limit=plan_time)
+    sol = _step3(solve(problem.tasks, problem=problem), problem, seed, plan_time)
     return {**_row(sol, n=n, robot=robot, metric=metric), "cpu_time": sol.stage_cpu["sequence"]}
+
+
+def _step3(sol: Solution, problem: Problem, seed: int, plan_time: float | None) -> Solution:
+    """Step 3 under its work budgets (``plan_time``: an optional wall-clock cap per leg on top)."""
+    return plan_motion(sol, problem, seed=seed, options=Step3Options(budget=PlanBudget(time_limit=plan_time)))
 
 
 def _row(sol: Solution, **fields) -> dict:
@@ -283,7 +289,7 @@ def metric_benchmark(
     *,
     step_size: float = np.pi / 4,
     seed: int = 0,
-    plan_time: float = 2.0,
+    plan_time: float | None = None,
     robot: str = DEFAULT_ROBOT,
     n_jobs: int = 1,
     scheduler=None,
@@ -293,7 +299,8 @@ def metric_benchmark(
     cpu_time (Step 2: edge costs + DP, s), cspace_cost (in that metric), execution_time (Step 3, s; NaN if a
     leg failed), failures, num_configurations."""
     sizes, metrics = _check_sizes(sizes), _check_names(metrics, METRICS, "metrics")
-    seed, step_size, plan_time = _check_options(seed, n_jobs, robot, step_size=step_size, plan_time=plan_time)
+    seed, step_size = _check_options(seed, n_jobs, robot, step_size=step_size)
+    plan_time = optional_positive(plan_time, "plan_time")
     cases = [
         {"n": n, "metric": m, "step_size": step_size, "seed": seed, "plan_time": plan_time, "robot": robot}
         for n in sizes
@@ -308,7 +315,7 @@ def metric_benchmark(
 def _step_case(n: int, divisor: int, seed: int, plan_time: float, robot: str) -> dict:
     """RoboTSP's Steps 1–3 on the seeded n-hole subset at the free-DoF step π / divisor."""
     problem, arm = _setup(n, seed, np.pi / divisor, robot)
-    sol = execute(solve(problem.tasks, problem=problem), arm, seed=seed, time_limit=plan_time)
+    sol = _step3(solve(problem.tasks, problem=problem), problem, seed, plan_time)
     return _row(sol, n=n, robot=robot, divisor=divisor)
 
 
@@ -317,7 +324,7 @@ def discretization_benchmark(
     divisors: Sequence[int] = DIVISORS,
     *,
     seed: int = 0,
-    plan_time: float = 2.0,
+    plan_time: float | None = None,
     robot: str = DEFAULT_ROBOT,
     n_jobs: int = 1,
     scheduler=None,
@@ -327,7 +334,8 @@ def discretization_benchmark(
     num_configurations (Table I), cpu_time (Steps 1–3 incl. IK, s), execution_time (s; NaN if a leg
     failed)."""
     sizes, divisors = _check_sizes(sizes), _check_divisors(divisors)
-    seed, plan_time = _check_options(seed, n_jobs, robot, plan_time=plan_time)
+    (seed,) = _check_options(seed, n_jobs, robot)
+    plan_time = optional_positive(plan_time, "plan_time")
     cases = [
         {"n": n, "divisor": d, "seed": seed, "plan_time": plan_time, "robot": robot}
         for n in sizes
@@ -345,7 +353,7 @@ def _comparison_case(
     """One row of the comparison: ``solver`` (a METHODS name) with ``options``, reported as ``method``."""
     problem, arm = _setup(n, seed, np.pi / 4, robot)
     sol = solve(problem.tasks, problem=problem, method=solver, seed=seed, **options)
-    return _row(execute(sol, arm, seed=seed, time_limit=plan_time), n=n, robot=robot, method=method)
+    return _row(_step3(sol, problem, seed, plan_time), n=n, robot=robot, method=method)
 
 
 def comparison_benchmark(
@@ -356,7 +364,7 @@ def comparison_benchmark(
     lkh_efforts: Sequence[str] = ("medium",),
     exact_max_targets: int = 10,
     seed: int = 0,
-    plan_time: float = 2.0,
+    plan_time: float | None = None,
     robot: str = DEFAULT_ROBOT,
     n_jobs: int = 1,
     scheduler=None,
@@ -368,9 +376,8 @@ def comparison_benchmark(
     ``gtsp_time_limit`` wall-clock seconds. ``gtsp_lkh`` runs once per LKH effort level of ``lkh_efforts``
     (as the paper ran three GLKH settings); a level other than "medium" is labelled ``gtsp_lkh_<level>``."""
     sizes, methods = _check_sizes(sizes), _check_names(methods, METHODS, "methods")
-    seed, gtsp_time_limit, plan_time = _check_options(
-        seed, n_jobs, robot, gtsp_time_limit=gtsp_time_limit, plan_time=plan_time
-    )
+    seed, gtsp_time_limit = _check_options(seed, n_jobs, robot, gtsp_time_limit=gtsp_time_limit)
+    plan_time = optional_positive(plan_time, "plan_time")
     if (
         isinstance(exact_max_targets, bool)
         or not isinstance(exact_max_targets, Integral)
@@ -417,7 +424,7 @@ def robots_benchmark(
     *,
     n: int = 245,
     seed: int = 0,
-    plan_time: float = 2.0,
+    plan_time: float | None = None,
     n_jobs: int = 1,
     scheduler=None,
     progress: bool = True,
@@ -428,7 +435,8 @@ def robots_benchmark(
     NaN if a leg failed), cpu_time (Steps 1–3 incl. IK, s), failures."""
     robots = _check_names(robots, ROBOTS, "robots")
     divisors = _check_divisors(divisors)
-    seed, plan_time = _check_options(seed, n_jobs, plan_time=plan_time)
+    (seed,) = _check_options(seed, n_jobs)
+    plan_time = optional_positive(plan_time, "plan_time")
     (n,) = _check_sizes((n,))
     cases = [
         {"robot": r, "divisor": d, "n": n, "seed": seed, "plan_time": plan_time}

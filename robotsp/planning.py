@@ -16,16 +16,42 @@ from functools import lru_cache
 import numpy as np
 
 from .errors import InputError, NoPathError, PlanningError
-from .validate import number
+from .validate import integer, number
 
 CollisionBatch = Callable[[np.ndarray], np.ndarray]
 
 #: Random shortcut attempts after greedy vertex reduction (iteration-bounded, hence deterministic).
 SHORTCUT_ATTEMPTS = 100
-#: Largest planning budget per leg (s): OMPL's termination condition overflows far above it.
+#: RRT-Connect iterations per leg: the planner's budget, counted in work so every machine gives one answer.
+RRT_ITERATIONS = 4000
+#: Most RRT-Connect iterations a leg may be given.
+MAX_ITERATIONS = 10**7
+#: Largest optional wall-clock cap per leg (s): OMPL's termination condition overflows far above it.
 MAX_PLAN_TIME = 3600.0
 #: On a straight-line check, first test every COARSE_STRIDE-th point (cheap early exit on collision).
 COARSE_STRIDE = 16
+
+
+@dataclass(frozen=True)
+class PlanBudget:
+    """The work a leg may take: RRT-Connect iterations and shortcut attempts (machine-independent), and an
+    optional wall-clock cap (s) on top that makes the answer depend on the machine when it strikes."""
+
+    iterations: int = RRT_ITERATIONS
+    shortcuts: int = SHORTCUT_ATTEMPTS
+    time_limit: float | None = None
+
+    def __post_init__(self):
+        integer(self.iterations, "RRT-Connect iterations per leg", low=1, high=MAX_ITERATIONS)
+        integer(self.shortcuts, "shortcut attempts per leg", low=0, high=MAX_ITERATIONS)
+        if self.time_limit is not None:
+            number(
+                self.time_limit, "planning time limit (s per leg)", low=0.0, low_open=True, high=MAX_PLAN_TIME
+            )
+
+    def kwargs(self) -> dict:
+        """As plan_segment's keyword arguments."""
+        return {"iterations": self.iterations, "shortcuts": self.shortcuts, "time_limit": self.time_limit}
 
 
 class PathKind(Enum):
@@ -42,6 +68,7 @@ class Segment:
     waypoints: np.ndarray  # (k, d), first = start, last = goal
     kind: PathKind
     planning_time: float  # wall-clock seconds spent in plan_segment
+    iterations: int = 0  # RRT-Connect iterations used (0 for a straight line)
 
 
 def interpolation_steps(qa, qb, weights, max_displacement: float = 0.01) -> int:
@@ -161,8 +188,23 @@ def ompl_settings(seed: int) -> Iterator[None]:
         ou.setLogLevel(level)
 
 
-def _rrt_connect(qa, qb, in_collision_batch, lower, upper, weights, max_displacement, time_limit, seed):
-    """Raw RRT-Connect path (k, d) from qa to qb, or None if none was found within ``time_limit``."""
+class _WorkBudget:
+    """OMPL termination callable: true once RRT-Connect has asked more than ``iterations`` times (it asks
+    once per iteration), or, with a ``time_limit``, once that many wall-clock seconds have passed."""
+
+    def __init__(self, iterations: int, time_limit: float | None):
+        self.iterations, self.used = iterations, 0
+        self.deadline = None if time_limit is None else time.perf_counter() + time_limit
+
+    def __call__(self) -> bool:
+        self.used += 1
+        if self.used > self.iterations:
+            return True
+        return self.deadline is not None and time.perf_counter() >= self.deadline
+
+
+def _rrt_connect(qa, qb, in_collision_batch, lower, upper, weights, max_displacement, budget, seed):
+    """Raw RRT-Connect path (k, d) from qa to qb, or None if none was found within ``budget``."""
     from ompl import base as ob
     from ompl import geometric as og
 
@@ -201,7 +243,7 @@ def _rrt_connect(qa, qb, in_collision_batch, lower, upper, weights, max_displace
         ss = og.SimpleSetup(si)
         ss.setStartAndGoalStates(start, goal)
         ss.setPlanner(og.RRTConnect(si))
-        ss.solve(float(time_limit))
+        ss.solve(ob.PlannerTerminationCondition(budget))
         if not ss.haveExactSolutionPath():
             return None
         path = ss.getSolutionPath()
@@ -217,22 +259,60 @@ def plan_segment(
     upper,
     weights,
     max_displacement: float = 0.01,
-    time_limit: float = 2.0,
+    iterations: int = RRT_ITERATIONS,
+    shortcuts: int = SHORTCUT_ATTEMPTS,
+    time_limit: float | None = None,
     seed: int = 0,
     simplify: bool = True,
 ) -> Segment:
-    """Collision-free path qa -> qb: the straight line if free, else RRT-Connect within ``time_limit``
-    seconds (seeded: same seed, same path), shortcut if ``simplify``, every edge re-verified."""
+    """Collision-free path qa -> qb: the straight line if free, else RRT-Connect within ``iterations``
+    (and, if given, ``time_limit`` seconds as an extra cap), shortcut by ``shortcuts`` attempts if
+    ``simplify``, every edge re-verified. Work-counted budgets: the same seed gives the same path anywhere."""
     t0 = time.perf_counter()
-    time_limit = number(
-        time_limit, "planning time limit (s per leg)", low=0.0, low_open=True, high=MAX_PLAN_TIME
-    )
+    iterations = integer(iterations, "RRT-Connect iterations per leg", low=1, high=MAX_ITERATIONS)
+    shortcuts = integer(shortcuts, "shortcut attempts per leg", low=0, high=MAX_ITERATIONS)
+    if time_limit is not None:
+        time_limit = number(
+            time_limit, "planning time limit (s per leg)", low=0.0, low_open=True, high=MAX_PLAN_TIME
+        )
     qa = np.asarray(qa, dtype=float).ravel()
     qb = np.asarray(qb, dtype=float).ravel()
     d = len(qa)
     lower = np.broadcast_to(np.asarray(lower, dtype=float), (d,))
     upper = np.broadcast_to(np.asarray(upper, dtype=float), (d,))
     weights = np.broadcast_to(np.asarray(weights, dtype=float), (d,))
+    _check_ends(qa, qb, lower, upper, weights, in_collision_batch)
+
+    def free(p, q) -> bool:
+        return straight_line_free(p, q, in_collision_batch, weights, max_displacement)
+
+    if free(qa, qb):
+        return Segment(np.stack([qa, qb]), PathKind.STRAIGHT, time.perf_counter() - t0)
+
+    budget = _WorkBudget(iterations, None if time_limit is None else time_limit - (time.perf_counter() - t0))
+    raw = _rrt_connect(qa, qb, in_collision_batch, lower, upper, weights, max_displacement, budget, seed)
+    if raw is None:
+        cap = "" if time_limit is None else f" (or {time_limit:g} s)"
+        raise NoPathError(
+            f"RRT-Connect found no collision-free path from {np.round(qa, 4).tolist()} to "
+            f"{np.round(qb, 4).tolist()} within {iterations} iterations{cap}"
+        )
+    raw[0], raw[-1] = qa, qb
+    candidates = [raw]
+    if simplify:
+        candidates.insert(0, _shortcut(raw, free, np.random.default_rng(seed), shortcuts))
+    used = min(budget.used, iterations)
+    for P in candidates:  # final dense re-verification of every edge with our own check
+        if all(free(p, q) for p, q in zip(P[:-1], P[1:])):
+            return Segment(P, PathKind.RRT_CONNECT, time.perf_counter() - t0, used)
+    raise PlanningError(
+        "RRT-Connect path failed the dense edge re-check (is in_collision_batch deterministic?)"
+    )
+
+
+def _check_ends(qa, qb, lower, upper, weights, in_collision_batch) -> None:
+    """InputError for misshapen ends, weights or bounds; PlanningError for an end in collision."""
+    d = len(qa)
     if qb.shape != (d,):
         raise InputError(f"start and goal differ in size: {d} vs {qb.size}")
     if np.any(weights < 0) or not np.any(weights > 0):
@@ -242,7 +322,6 @@ def plan_segment(
     for name, q in (("start", qa), ("goal", qb)):
         if np.any(q < lower - 1e-9) or np.any(q > upper + 1e-9):
             raise InputError(f"{name} configuration {np.round(q, 4).tolist()} is outside the joint bounds")
-
     hit = [bool(np.asarray(in_collision_batch(q[None]), dtype=bool)[0]) for q in (qa, qb)]
     if all(hit):
         raise PlanningError(
@@ -252,27 +331,3 @@ def plan_segment(
         raise PlanningError(f"start configuration {np.round(qa, 4).tolist()} is in collision")
     if hit[1]:
         raise PlanningError(f"goal configuration {np.round(qb, 4).tolist()} is in collision")
-
-    def free(p, q) -> bool:
-        return straight_line_free(p, q, in_collision_batch, weights, max_displacement)
-
-    if free(qa, qb):
-        return Segment(np.stack([qa, qb]), PathKind.STRAIGHT, time.perf_counter() - t0)
-
-    budget = max(time_limit - (time.perf_counter() - t0), 1e-3)
-    raw = _rrt_connect(qa, qb, in_collision_batch, lower, upper, weights, max_displacement, budget, seed)
-    if raw is None:
-        raise NoPathError(
-            f"RRT-Connect found no collision-free path from {np.round(qa, 4).tolist()} to "
-            f"{np.round(qb, 4).tolist()} within {time_limit:g} s"
-        )
-    raw[0], raw[-1] = qa, qb
-    candidates = [raw]
-    if simplify:
-        candidates.insert(0, _shortcut(raw, free, np.random.default_rng(seed), SHORTCUT_ATTEMPTS))
-    for P in candidates:  # final dense re-verification of every edge with our own check
-        if all(free(p, q) for p, q in zip(P[:-1], P[1:])):
-            return Segment(P, PathKind.RRT_CONNECT, time.perf_counter() - t0)
-    raise PlanningError(
-        "RRT-Connect path failed the dense edge re-check (is in_collision_batch deterministic?)"
-    )

@@ -3,7 +3,7 @@ shortest path through the layered graph start -> layer 0 -> ... -> layer n-1 -> 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -11,6 +11,16 @@ import numpy as np
 from .errors import InputError
 
 CostFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
+#: edge overrides of one block: (rows into the earlier layer, columns into the later one, new costs)
+Overrides = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+class BlockedError(InputError):
+    """No finite-cost path reaches a layer (``layer`` = n for the end): every edge into it is blocked."""
+
+    def __init__(self, message: str, layer: int):
+        super().__init__(message)
+        self.layer = layer
 
 
 @dataclass(frozen=True)
@@ -35,11 +45,15 @@ def _endpoint(q, name: str, d: int | None) -> np.ndarray:
     return q
 
 
-def _block(cost: CostFn, A: np.ndarray, B: np.ndarray, what: str) -> np.ndarray:
-    """cost(A, B) checked to be a (len(A), len(B)) array of finite or +inf (forbidden edge) values."""
+def _block(cost: CostFn, A: np.ndarray, B: np.ndarray, what: str, override: Overrides | None) -> np.ndarray:
+    """cost(A, B), with ``override``'s entries replaced, checked to be a (len(A), len(B)) array of finite
+    or +inf (forbidden edge) values."""
     C = np.asarray(cost(A, B), dtype=float)
     if C.shape != (len(A), len(B)):
         raise InputError(f"cost for {what} returned shape {C.shape}, expected {(len(A), len(B))}")
+    if override is not None:
+        C = C.copy()
+        C[np.asarray(override[0], dtype=np.intp), np.asarray(override[1], dtype=np.intp)] = override[2]
     if np.isnan(C).any() or (C == -np.inf).any():
         raise InputError(f"cost for {what} contains NaN or -inf")
     return C
@@ -65,14 +79,22 @@ PROGRESS_FROM = 5000
 
 
 def shortest_layered_path(
-    layers: Sequence[np.ndarray], start: np.ndarray, end: np.ndarray | None, cost: CostFn, *, progress=None
+    layers: Sequence[np.ndarray],
+    start: np.ndarray,
+    end: np.ndarray | None,
+    cost: CostFn,
+    *,
+    progress=None,
+    overrides: Mapping[int, Overrides] | None = None,
 ) -> LayeredPath:
     """Exact min-cost path start -> one configuration of each layer in order -> end (None: open path).
 
     Dynamic programming over consecutive layers: the running best-cost vector is min-plus multiplied
     with each (m_i, m_{i+1}) block from ``cost``, keeping argmin back-pointers; O(sum m_i * m_{i+1}).
-    Edges of cost +inf are treated as absent.
+    ``overrides[i]`` replaces entries of block i (0: start -> layer 0, n: layer n-1 -> end), e.g. by a
+    planned duration or +inf for a pair the planner could not connect. Edges of cost +inf are absent.
     """
+    overrides = overrides or {}
     start = _endpoint(start, "start", None)
     d = start.shape[1]
     arrays = check_layers(layers, d)
@@ -87,24 +109,26 @@ def shortest_layered_path(
 
     show = progress if progress is not None else n >= PROGRESS_FROM
     for i, L in enumerate(tqdm(arrays, desc="Step 2 (DP)", unit="layer", disable=not show, leave=False)):
-        C = _block(cost, prev, L, "start -> layer 0" if i == 0 else f"layer {i - 1} -> layer {i}")
+        what = "start -> layer 0" if i == 0 else f"layer {i - 1} -> layer {i}"
+        C = _block(cost, prev, L, what, overrides.get(i))
         total = best[:, None] + C
         bp = np.argmin(total, axis=0)
         cols = np.arange(L.shape[0])
         best = total[bp, cols]
         if not np.isfinite(best).any():
-            raise InputError(f"no finite-cost path reaches layer {i}: every edge into it is blocked")
+            raise BlockedError(f"no finite-cost path reaches layer {i}: every edge into it is blocked", i)
         back.append(bp)
         into.append(C[bp, cols])
         prev = L
 
     legs_tail: list[float] = []
     if end is not None:
-        C_end = _block(cost, prev, end, "start -> end" if n == 0 else f"layer {n - 1} -> end")[:, 0]
+        what = "start -> end" if n == 0 else f"layer {n - 1} -> end"
+        C_end = _block(cost, prev, end, what, overrides.get(n))[:, 0]
         total = best + C_end
         j = int(np.argmin(total))
         if not np.isfinite(total[j]):
-            raise InputError("no finite-cost path reaches end: every edge into it is blocked")
+            raise BlockedError("no finite-cost path reaches end: every edge into it is blocked", n)
         legs_tail.append(float(C_end[j]))
         path_cost = float(total[j])
     else:

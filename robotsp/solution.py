@@ -84,6 +84,7 @@ class Solution:
     legs: tuple[Leg, ...] | None = None
     robot: Mapping = field(default_factory=dict)
     targets: Mapping = field(default_factory=dict)
+    step3: Mapping = field(default_factory=dict)  # Step 3's record: legs repaired, rounds, times, dropped
 
     def __post_init__(self):
         object.__setattr__(
@@ -154,15 +155,19 @@ class Solution:
         s = self.stops()
         return list(zip(s[:-1], s[1:]))
 
-    def sample(self, dt: float = 0.005):
+    def sample(self, dt: float = 0.005, *, partial: bool = False):
         """Sampled trajectory: times (N,), positions (N, dof), leg index (N,), legs joined end to end.
-        A zero-length leg contributes one sample, so every leg appears in the leg index."""
-        if not self.complete:
+        A zero-length leg contributes one sample, so every leg appears in the leg index. ``partial``: an
+        incomplete solution's planned legs, end to end (a missing leg is absent from the leg index)."""
+        if not (self.complete or (partial and self.legs is not None)):
             raise IncompleteError("the solution has no complete trajectory (Step 3 not run, or a leg failed)")
+        planned = [(k, leg) for k, leg in enumerate(self.legs) if not leg.failed]
+        if not planned:
+            raise IncompleteError("no leg of the solution was planned: there is no trajectory")
         ts, qs, seg, t0 = [], [], [], 0.0
-        for k, leg in enumerate(self.legs):
+        for k, leg in planned:
             t, q = leg.trajectory.sample(dt)
-            if k and len(t) > 1:  # the first sample of a leg repeats the last of the previous one
+            if ts and len(t) > 1 and not self.legs[k - 1].failed:  # repeats the previous leg's last sample
                 t, q = t[1:], q[1:]
             ts.append(t + t0)
             qs.append(q)
@@ -196,14 +201,17 @@ class Solution:
         if self.legs is not None:
             d["segments"] = [leg.to_dict() for leg in self.legs]
             d["failures"] = [leg.to_dict() for leg in self.failures]
+        if self.step3:
+            d["step3"] = _jsonable(self.step3)
         return d
 
     def to_json(self) -> str:
         return json.dumps(self.to_dict(), indent=1)
 
-    def trajectory_csv(self, dt: float = 0.005) -> str:
-        """Sampled trajectory as CSV text: header ``t,q1..qd,segment``, then one row per sample."""
-        t, q, seg = self.sample(dt)
+    def trajectory_csv(self, dt: float = 0.005, *, partial: bool = False) -> str:
+        """Sampled trajectory as CSV text: header ``t,q1..qd,segment``, then one row per sample
+        (``partial``: the planned legs of an incomplete solution)."""
+        t, q, seg = self.sample(dt, partial=partial)
         header = ",".join(["t"] + [f"q{k + 1}" for k in range(q.shape[1])] + ["segment"])
         rows = [",".join(f"{v:.6f}" for v in r) + f",{int(s)}" for r, s in zip(np.column_stack([t, q]), seg)]
         return "\n".join([header, *rows]) + "\n"

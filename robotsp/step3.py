@@ -1,0 +1,278 @@
+"""Step 3 that does not give up on a leg: plan the legs, forbid the configuration pairs the planner could
+not connect and re-run Step 2, move a target that cannot be connected from any of its configurations to
+another place in the order (and only then, if asked, drop it); and planner-aware sequencing: re-run Step 2
+with each planned leg's cost scaled by its planned over its straight-line duration, until it stops
+changing. Every budget counts work (planner iterations, repair and sequencing rounds), never seconds."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .execution import MAX_DISPLACEMENT, LegPlanner, PlannedLeg
+from .planning import PathKind, PlanBudget
+from .problem import Problem
+from .robot import RobotWorker
+from .sequence import BlockedError, shortest_layered_path
+from .solution import Solution
+from .timing import time_straight
+from .validate import MAX_SEED, integer
+
+HOME = -1  # the layer number of home, which is both the start and the end of the tour
+#: Step 2 re-runs with forbidden pairs before Step 3 stops with the legs it could not plan
+REPAIRS = 200
+#: rounds of planner-aware sequencing (Step 2 with planned durations, then planning the changed legs)
+ROUNDS = 10
+#: places in the order tried for a target that cannot be connected where it is
+PLACES = 12
+
+
+@dataclass(frozen=True)
+class Step3Options:
+    """Work budgets of Step 3: per leg (``budget``), repairs, rounds of planner-aware sequencing, places
+    tried for a target that cannot be connected; ``skip_unreachable`` drops such a target as a last resort."""
+
+    budget: PlanBudget = field(default_factory=PlanBudget)
+    repairs: int = REPAIRS
+    rounds: int = ROUNDS
+    places: int = PLACES
+    skip_unreachable: bool = False
+
+    def __post_init__(self):
+        integer(self.repairs, "Step 3 repairs", low=0)
+        integer(self.rounds, "Step 3 rounds of planner-aware sequencing", low=0)
+        integer(self.places, "Step 3 places tried per unconnectable target", low=1)
+
+
+class _Legs:
+    """Planned legs keyed by (layer, configuration, layer, configuration), planned once each; the pairs
+    the planner could not connect; and each planned leg's Step 2 cost (planned over straight duration
+    times the metric's cost)."""
+
+    def __init__(self, problem: Problem, planner: LegPlanner, seed: int):
+        self.problem, self.planner, self.seed = problem, planner, seed
+        self.done: dict[tuple[int, int, int, int], PlannedLeg] = {}
+        self.blocked: dict[tuple[int, int], list[tuple[int, int]]] = {}  # (layer a, layer b) -> [(ia, ib)]
+        self.scaled: dict[tuple[int, int], list[tuple[int, int, float]]] = {}
+
+    def config(self, layer: int, i: int) -> np.ndarray:
+        return self.problem.home if layer == HOME else self.problem.layers.layer(layer)[i]
+
+    def plan(self, key: tuple[int, int, int, int]) -> PlannedLeg:
+        if key not in self.done:
+            la, ia, lb, ib = key
+            seed = int(np.random.SeedSequence([self.seed, la + 1, ia, lb + 1, ib]).generate_state(1)[0])
+            qa, qb = self.config(la, ia), self.config(lb, ib)
+            leg = self.planner.plan(qa, qb, seed % MAX_SEED)
+            self.done[key] = leg
+            if leg.failed:  # no path in the budget, or no timing: either way, another pair is needed
+                for a, b in (((la, lb), (ia, ib)), ((lb, la), (ib, ia))):  # a pair blocks both ways
+                    self.blocked.setdefault(a, []).append(b)
+            elif leg.kind is PathKind.RRT_CONNECT:
+                r = self.problem.robot
+                straight = time_straight(qa, qb, r.velocity, r.acceleration).duration
+                proxy = float(self.problem.cost(qa[None], qb[None])[0, 0])
+                ratio = leg.trajectory.duration / straight if straight > 0 else 1.0
+                self.scaled.setdefault((la, lb), []).append((ia, ib, proxy * ratio))
+        return self.done[key]
+
+    def overrides(self, rows: np.ndarray, aware: bool) -> dict:
+        """Step 2's edge overrides for the order ``rows``: +inf for a blocked pair; with ``aware``, the
+        planned legs' scaled costs."""
+        stops = [HOME, *(int(r) for r in rows), HOME]
+        out = {}
+        for i, (a, b) in enumerate(zip(stops[:-1], stops[1:])):
+            entries = [(x, y, np.inf) for x, y in self.blocked.get((a, b), [])]
+            if aware:
+                entries = [(x, y, c) for x, y, c in self.scaled.get((a, b), [])] + entries
+            if entries:
+                e = np.array(entries, dtype=float)
+                out[i] = (e[:, 0].astype(np.intp), e[:, 1].astype(np.intp), e[:, 2])
+        return out
+
+
+def _keys(rows: np.ndarray, choice: np.ndarray) -> list[tuple[int, int, int, int]]:
+    stops = [(HOME, 0), *zip((int(r) for r in rows), (int(c) for c in choice)), (HOME, 0)]
+    return [(*a, *b) for a, b in zip(stops[:-1], stops[1:])]
+
+
+@dataclass
+class _Search:
+    """The state of Step 3's search: the order (layer rows), the choice per target, what it did."""
+
+    legs: _Legs
+    rows: np.ndarray
+    choice: np.ndarray
+    options: Step3Options
+    repaired: int = 0
+    relocated: list = field(default_factory=list)
+    dropped: list = field(default_factory=list)
+    dp_cpu: float = 0.0
+
+    def step2(self, rows: np.ndarray, aware: bool) -> np.ndarray:
+        """Step 2 for ``rows`` with the known pairs; BlockedError when no path avoids the blocked ones."""
+        t0 = time.process_time()
+        p = self.legs.problem
+        try:
+            best = shortest_layered_path(
+                [p.layers.layer(r) for r in rows],
+                p.home,
+                p.home,
+                p.cost,
+                overrides=self.legs.overrides(rows, aware),
+            )
+        finally:
+            self.dp_cpu += time.process_time() - t0
+        return best.choice
+
+    def failures(self) -> list[int]:
+        """Plan every leg of the current sequence (each pair once); the legs that could not be connected."""
+        keys = _keys(self.rows, self.choice)
+        return [k for k, key in enumerate(keys) if self.legs.plan(key).failed]
+
+    def repair(self, aware: bool) -> bool:
+        """Plan, forbid what could not be connected, re-run Step 2 (moving or dropping a target it cannot
+        reach), until every leg is planned (True) or the repairs run out or nothing avoids a pair (False)."""
+        while True:
+            failed = self.failures()
+            if not failed:
+                return True
+            if self.repaired >= self.options.repairs:
+                return False
+            self.repaired += len(failed)
+            try:
+                self.choice = self.step2(self.rows, aware)
+            except BlockedError as e:
+                if aware or not self._move_around(e.layer):
+                    return False
+
+    def _move_around(self, position: int) -> bool:
+        """The target at ``position`` (or before the end) cannot be connected to its neighbours: try it
+        at the PLACES cheapest other places of the order (task-space insertion cost); else drop it if
+        allowed. True if Step 2 then has a path."""
+        n = len(self.rows)
+        for k in dict.fromkeys([min(position, n - 1), max(position - 1, 0)]):
+            target, rest = self.rows[k], np.delete(self.rows, k)
+            for place in self._places(target, rest, k):
+                rows = np.insert(rest, place, target)
+                try:
+                    choice = self.step2(rows, aware=False)
+                except BlockedError:
+                    continue
+                self.rows, self.choice = rows, choice
+                self.relocated.append(int(self.legs.problem.layers.targets[target]))
+                return True
+        if not self.options.skip_unreachable or n <= 1:
+            return False
+        k = min(position, n - 1)
+        saved = self.rows, self.choice, list(self.dropped)
+        self.dropped.append(int(self.legs.problem.layers.targets[self.rows[k]]))
+        self.rows = np.delete(self.rows, k)
+        try:
+            self.choice = self.step2(self.rows, aware=False)
+        except BlockedError as e:
+            if not self._move_around(e.layer):
+                self.rows, self.choice, self.dropped = saved
+                return False
+        return True
+
+    def _places(self, target: int, rest: np.ndarray, was: int) -> np.ndarray:
+        """Insertion places for ``target`` into ``rest`` other than where it was, cheapest first."""
+        pts = self.legs.problem.task_points()  # row 0: home, row r + 1: layer r
+        tour = np.concatenate([[0], rest + 1, [0]])
+        a, b, t = pts[tour[:-1]], pts[tour[1:]], pts[target + 1]
+        extra = np.linalg.norm(a - t, axis=1) + np.linalg.norm(t - b, axis=1) - np.linalg.norm(a - b, axis=1)
+        order = np.argsort(extra, kind="stable")
+        return order[order != was][: self.options.places]
+
+    def execution_time(self) -> float:
+        return float(sum(self.legs.done[k].trajectory.duration for k in _keys(self.rows, self.choice)))
+
+
+def plan_motion(
+    solution: Solution,
+    problem: Problem,
+    *,
+    seed: int = 0,
+    options: Step3Options | None = None,
+    max_displacement: float = MAX_DISPLACEMENT,
+    worker: RobotWorker | None = None,
+) -> Solution:
+    """Step 3 for a solution of ``problem``: every leg planned (repairing Step 2 around pairs the planner
+    cannot connect), then planner-aware sequencing for the execution time. The solution records in
+    ``step3`` the legs repaired, targets moved or dropped, rounds, and the execution time before and after
+    planner-aware sequencing. If some leg cannot be planned the result is incomplete, naming them."""
+    if not solution.solved:
+        return solution
+    options = options or Step3Options()
+    planner = LegPlanner(problem.robot, options.budget, max_displacement, worker)
+    legs = _Legs(problem, planner, seed)
+    index = {int(t): r for r, t in enumerate(problem.layers.targets)}
+    rows = np.array([index[int(t)] for t in solution.order], dtype=np.intp)
+    choice = _local_choice(problem, rows, solution.configurations)
+    s = _Search(legs, rows, choice, options)
+    complete = s.repair(aware=False)
+    before = s.execution_time() if complete else None
+    rounds, converged = 0, False
+    if complete:
+        rounds, converged = _planner_aware(s)
+    s.failures()  # every leg of the sequence kept is planned (a no-op when complete)
+    return _result(solution, problem, s, before, (rounds, converged), planner.cpu)
+
+
+def _planner_aware(s: _Search) -> tuple[int, bool]:
+    """Re-run Step 2 with the planned legs' costs, plan the legs that changed, repeat until Step 2 keeps
+    its choice or the rounds run out; keep the fastest complete sequence. (rounds run, converged)."""
+    best = (s.execution_time(), s.rows, s.choice)
+    rounds, converged = 0, False
+    while rounds < s.options.rounds:
+        rounds += 1
+        try:
+            choice = s.step2(s.rows, aware=True)
+        except BlockedError:  # cannot happen: the kept sequence's legs are all planned, so its cost is finite
+            break
+        if np.array_equal(choice, s.choice):
+            converged = True
+            break
+        s.choice = choice
+        if not s.repair(aware=True):
+            break
+        if s.execution_time() < best[0]:
+            best = (s.execution_time(), s.rows, s.choice)
+    _, s.rows, s.choice = best
+    return rounds, converged
+
+
+def _local_choice(problem: Problem, rows: np.ndarray, configurations: np.ndarray) -> np.ndarray:
+    """Each configuration's index in its target's layer (the nearest, to be robust to rounding)."""
+    return np.array(
+        [
+            int(np.argmin(np.abs(problem.layers.layer(r) - q).sum(axis=1)))
+            for r, q in zip(rows, configurations)
+        ],
+        dtype=np.intp,
+    )
+
+
+def _result(solution: Solution, problem: Problem, s: _Search, before, rounds, cpu: dict) -> Solution:
+    stage = {k: v for k, v in solution.stage_cpu.items() if k != "ik"}
+    stage.update({"plan": cpu["plan"], "timeparam": cpu["timeparam"], "repair": s.dp_cpu})
+    new = problem.solution(solution.method, s.rows, s.choice, stage, info=dict(solution.info))
+    keys, labels = _keys(s.rows, s.choice), new.leg_labels()
+    legs = tuple(s.legs.done[key].leg(k, *labels[k]) for k, key in enumerate(keys))
+    done = replace(new, legs=legs, skipped=tuple(sorted({*new.skipped, *s.dropped})))
+    after = done.execution_time
+    record = {
+        "legs_repaired": s.repaired,
+        "legs_planned": len(s.legs.done),
+        "targets_moved": s.relocated,
+        "targets_dropped": s.dropped,
+        "rounds": rounds[0],
+        "converged": rounds[1],
+        "execution_time_before": before,
+        "execution_time_after": after,
+        "iterations_per_leg": s.legs.planner.budget.iterations,
+    }
+    return replace(done, step3=record)
