@@ -9,7 +9,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from .errors import NoPathError, PlanningError
-from .planning import PathKind, PlanBudget, plan_segment
+from .planning import PathKind, PlanBudget, plan_segment, straight_line_free
 from .robot import Robot, RobotWorker
 from .solution import Leg, Solution
 from .timing import Trajectory, time_path, time_straight
@@ -46,6 +46,14 @@ class LegPlanner:
 
     def __post_init__(self):
         self.worker = self.robot.worker() if self.worker is None else self.worker
+
+    def straight_free(self, qa, qb) -> bool:
+        """True if the straight joint line qa -> qb is collision-free (checked as plan_segment checks it)."""
+        t0 = time.process_time()
+        free = straight_line_free(qa, qb, self.worker.in_collision_until_first, self.robot.joint_weights,
+                                  self.max_displacement)  # fmt: skip
+        self.cpu["plan"] += time.process_time() - t0
+        return free
 
     def plan(self, qa, qb, seed: int) -> PlannedLeg:
         """The leg qa -> qb: straight joint line where free, else RRT-Connect and shortcutting (seed

@@ -6,8 +6,10 @@ changing. Every budget counts work (planner iterations, repair and sequencing ro
 
 from __future__ import annotations
 
+import itertools
 import time
 from dataclasses import dataclass, field, replace
+from enum import Enum
 
 import numpy as np
 
@@ -23,10 +25,14 @@ from .validate import MAX_SEED, integer
 HOME = -1  # the layer number of home, which is both the start and the end of the tour
 #: Step 2 re-runs with forbidden pairs before Step 3 stops with the legs it could not plan
 REPAIRS = 200
-#: rounds of planner-aware sequencing (Step 2 with planned durations, then planning the changed legs)
-ROUNDS = 10
+#: failed legs between two targets after which no pair of their configurations is tried again
+TRIES = 4
+#: rounds of planner-aware sequencing: runs of Step 2 with the planned (or guessed) costs
+ROUNDS = 40
 #: places in the order tried for a target that cannot be connected where it is
 PLACES = 12
+#: planned over straight-line duration assumed for a blocked straight line before any leg was planned
+GUESS_RATIO = 1.5
 
 
 @dataclass(frozen=True)
@@ -41,26 +47,41 @@ class Step3Options:
     skip_unreachable: bool = False
 
     def __post_init__(self):
-        integer(self.repairs, "Step 3 repairs", low=0)
+        integer(self.repairs, "Step 3 repairs (Step 2 re-runs)", low=0)
         integer(self.rounds, "Step 3 rounds of planner-aware sequencing", low=0)
         integer(self.places, "Step 3 places tried per unconnectable target", low=1)
 
 
+class _Edge(Enum):
+    """What Step 2 is told of a configuration pair beyond its metric cost."""
+
+    BLOCKED = "blocked"  # the planner could not connect it: +inf
+    PLANNED = "planned"  # planned with RRT-Connect: its cost scaled by planned over straight duration
+    GUESSED = "guessed"  # its straight line is blocked, not planned yet: the typical scale of planned legs
+
+
 class _Legs:
-    """Planned legs keyed by (layer, configuration, layer, configuration), planned once each; the pairs
-    the planner could not connect; and each planned leg's Step 2 cost (planned over straight duration
-    times the metric's cost)."""
+    """Planned legs keyed by (layer, configuration, layer, configuration), each planned once, and what
+    Step 2 is told of each pair (blocked, planned, or guessed) beyond its metric cost."""
 
     def __init__(self, problem: Problem, planner: LegPlanner, seed: int):
         self.problem, self.planner, self.seed = problem, planner, seed
         self.done: dict[tuple[int, int, int, int], PlannedLeg] = {}
-        self.blocked: dict[tuple[int, int], list[tuple[int, int]]] = {}  # (layer a, layer b) -> [(ia, ib)]
-        self.scaled: dict[tuple[int, int], list[tuple[int, int, float]]] = {}
+        self.edges: dict[tuple[int, int], dict[tuple[int, int], tuple[_Edge, float]]] = {}
+        self.ratios: list[float] = []  # planned over straight duration of every RRT-Connect leg
+        self.misses: dict[frozenset, int] = {}  # failed legs between two targets (layers)
 
     def config(self, layer: int, i: int) -> np.ndarray:
         return self.problem.home if layer == HOME else self.problem.layers.layer(layer)[i]
 
+    def _tell(self, key, edge: _Edge, cost: float) -> None:
+        self.edges.setdefault(key[::2], {})[key[1::2]] = (edge, cost)
+
+    def _proxy(self, qa, qb) -> float:
+        return float(self.problem.cost(qa[None], qb[None])[0, 0])
+
     def plan(self, key: tuple[int, int, int, int]) -> PlannedLeg:
+        """The leg ``key``, planned (seeded by the seed and the pair) the first time it is asked for."""
         if key not in self.done:
             la, ia, lb, ib = key
             seed = int(np.random.SeedSequence([self.seed, la + 1, ia, lb + 1, ib]).generate_state(1)[0])
@@ -68,28 +89,57 @@ class _Legs:
             leg = self.planner.plan(qa, qb, seed % MAX_SEED)
             self.done[key] = leg
             if leg.failed:  # no path in the budget, or no timing: either way, another pair is needed
-                for a, b in (((la, lb), (ia, ib)), ((lb, la), (ib, ia))):  # a pair blocks both ways
-                    self.blocked.setdefault(a, []).append(b)
+                self._tell(key, _Edge.BLOCKED, np.inf)
+                two = frozenset((la, lb))
+                self.misses[two] = self.misses.get(two, 0) + 1
+                if self.misses[two] == TRIES and la != lb:
+                    self._block_all(la, lb)
             elif leg.kind is PathKind.RRT_CONNECT:
                 r = self.problem.robot
                 straight = time_straight(qa, qb, r.velocity, r.acceleration).duration
-                proxy = float(self.problem.cost(qa[None], qb[None])[0, 0])
                 ratio = leg.trajectory.duration / straight if straight > 0 else 1.0
-                self.scaled.setdefault((la, lb), []).append((ia, ib, proxy * ratio))
+                self.ratios.append(ratio)
+                self._tell(key, _Edge.PLANNED, self._proxy(qa, qb) * ratio)
         return self.done[key]
+
+    def _block_all(self, la: int, lb: int) -> None:
+        """Forbid every pair of configurations between two targets, both ways: they cannot be neighbours."""
+        for a, b in ((la, lb), (lb, la)):
+            m = [1 if x == HOME else len(self.problem.layers.layer(x)) for x in (a, b)]
+            told = self.edges.setdefault((a, b), {})
+            for ij in itertools.product(range(m[0]), range(m[1])):
+                leg = self.done.get((a, ij[0], b, ij[1]))
+                if leg is None or leg.failed:  # a pair planned already stays as it is
+                    told[ij] = (_Edge.BLOCKED, np.inf)
+
+    def guess(self, key: tuple[int, int, int, int]) -> bool:
+        """Whether Step 2 already knew enough of the pair ``key`` to plan it now: True if it was planned or
+        guessed before, or its straight line is free (then it is planned, cheaply); else False, and Step 2
+        is told its cost times the median scale of the legs planned so far."""
+        if key in self.done or key[1::2] in self.edges.get(key[::2], {}):
+            return True
+        qa, qb = self.config(*key[:2]), self.config(*key[2:])
+        if self.planner.straight_free(qa, qb):
+            self.plan(key)
+            return True
+        ratio = float(np.median(self.ratios)) if self.ratios else GUESS_RATIO
+        self._tell(key, _Edge.GUESSED, self._proxy(qa, qb) * ratio)
+        return False
 
     def overrides(self, rows: np.ndarray, aware: bool) -> dict:
         """Step 2's edge overrides for the order ``rows``: +inf for a blocked pair; with ``aware``, the
-        planned legs' scaled costs."""
+        planned and guessed costs too."""
         stops = [HOME, *(int(r) for r in rows), HOME]
         out = {}
-        for i, (a, b) in enumerate(zip(stops[:-1], stops[1:])):
-            entries = [(x, y, np.inf) for x, y in self.blocked.get((a, b), [])]
-            if aware:
-                entries = [(x, y, c) for x, y, c in self.scaled.get((a, b), [])] + entries
-            if entries:
-                e = np.array(entries, dtype=float)
-                out[i] = (e[:, 0].astype(np.intp), e[:, 1].astype(np.intp), e[:, 2])
+        for i, pair in enumerate(zip(stops[:-1], stops[1:])):
+            told = [
+                (x, y, c)
+                for (x, y), (e, c) in self.edges.get(pair, {}).items()
+                if aware or e is _Edge.BLOCKED
+            ]
+            if told:
+                t = np.array(told, dtype=float)
+                out[i] = (t[:, 0].astype(np.intp), t[:, 1].astype(np.intp), t[:, 2])
         return out
 
 
@@ -107,6 +157,8 @@ class _Search:
     choice: np.ndarray
     options: Step3Options
     repaired: int = 0
+    reruns: int = 0
+    planning_rounds: int = 0
     relocated: list = field(default_factory=list)
     dropped: list = field(default_factory=list)
     dp_cpu: float = 0.0
@@ -139,9 +191,10 @@ class _Search:
             failed = self.failures()
             if not failed:
                 return True
-            if self.repaired >= self.options.repairs:
+            if self.reruns >= self.options.repairs:
                 return False
             self.repaired += len(failed)
+            self.reruns += 1
             try:
                 self.choice = self.step2(self.rows, aware)
             except BlockedError as e:
@@ -223,9 +276,11 @@ def plan_motion(
 
 
 def _planner_aware(s: _Search) -> tuple[int, bool]:
-    """Re-run Step 2 with the planned legs' costs, plan the legs that changed, repeat until Step 2 keeps
-    its choice or the rounds run out; keep the fastest complete sequence. (rounds run, converged)."""
-    best = (s.execution_time(), s.rows, s.choice)
+    """Re-run Step 2 with the planned legs' costs (a pair whose straight line is blocked and that is not
+    planned yet costs its guess), check the straight lines of the pairs it picks and plan those it picks
+    with a guess, and repeat until Step 2 keeps its choice or the rounds run out; keep the fastest complete
+    sequence. (rounds run, converged)."""
+    best = (s.execution_time(), s.choice)
     rounds, converged = 0, False
     while rounds < s.options.rounds:
         rounds += 1
@@ -236,12 +291,18 @@ def _planner_aware(s: _Search) -> tuple[int, bool]:
         if np.array_equal(choice, s.choice):
             converged = True
             break
+        keys = _keys(s.rows, choice)
+        if not all([s.legs.guess(k) for k in keys]):  # every pair checked (a list, not a short circuit)
+            continue  # Step 2 again, with the guesses of the pairs it picked
+        s.planning_rounds += 1
+        for k in keys:
+            s.legs.plan(k)
+        if any(s.legs.done[k].failed for k in keys):
+            continue
         s.choice = choice
-        if not s.repair(aware=True):
-            break
         if s.execution_time() < best[0]:
-            best = (s.execution_time(), s.rows, s.choice)
-    _, s.rows, s.choice = best
+            best = (s.execution_time(), s.choice)
+    s.choice = best[1]
     return rounds, converged
 
 
@@ -266,10 +327,12 @@ def _result(solution: Solution, problem: Problem, s: _Search, before, rounds, cp
     after = done.execution_time
     record = {
         "legs_repaired": s.repaired,
+        "step2_reruns": s.reruns,
         "legs_planned": len(s.legs.done),
         "targets_moved": s.relocated,
         "targets_dropped": s.dropped,
         "rounds": rounds[0],
+        "planning_rounds": s.planning_rounds,
         "converged": rounds[1],
         "execution_time_before": before,
         "execution_time_after": after,

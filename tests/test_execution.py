@@ -102,14 +102,13 @@ def test_obstacle_between_configurations_is_avoided(ur5):
         lower=robot.lower,
         upper=robot.upper,
         weights=robot.joint_weights,
-        time_limit=5.0,
         seed=1,
     )
     assert seg.kind is PathKind.RRT_CONNECT
     from robotsp.solution import Solution
 
     sol = Solution("test", np.array([0]), qb[None], qa, 0.0, 1, {}, "max_joint_diff")
-    done = execute(sol, robot, seed=1, time_limit=5.0)
+    done = execute(sol, robot, seed=1)
     assert done.complete and done.legs[0].kind is PathKind.RRT_CONNECT
     t, Q, _ = done.sample(0.005)
     assert not robot.worker(margin=0.0).in_collision(Q).any()
@@ -153,30 +152,22 @@ def test_cli_writes_trajectory(tmp_path):
     assert main(["check", str(out), str(csv)]) == 0
 
 
-def test_a_leg_rrt_connect_misses_gets_one_more_try_with_a_larger_budget(monkeypatch, ur5):
-    """When RRT-Connect finds no path within the budget, the leg is planned once more with RETRY_FACTOR
-    times the budget; a start or goal in collision is not retried."""
+def test_a_leg_the_planner_misses_is_a_failed_leg_naming_its_budget(monkeypatch, ur5):
+    """execute plans each leg once under its work budget: a leg RRT-Connect cannot connect is a failed leg
+    whose reason names the iterations, and the budget given is the one every leg gets."""
     import robotsp.execution as ex
     from robotsp.errors import NoPathError
+    from robotsp.planning import PlanBudget
 
     budgets = []
 
-    def fake(qa, qb, *, time_limit, **kw):
-        budgets.append(time_limit)
-        if len(budgets) == 1:
-            raise NoPathError("no path in time")
-        return plan_segment(qa, qb, time_limit=time_limit, **kw)
+    def fake(qa, qb, *, iterations, shortcuts, time_limit, **kw):
+        budgets.append((iterations, shortcuts, time_limit))
+        raise NoPathError(f"no path within {iterations} iterations")
 
     monkeypatch.setattr(ex, "plan_segment", fake)
     q = ur5.home
     sol = Solution("test", np.array([0]), (q + 0.01)[None], q, 0.0, 1, {}, "max_joint_diff")
-    done = ex.execute(sol, ur5, time_limit=0.5)
-    assert budgets[:2] == [0.5, 0.5 * ex.RETRY_FACTOR] and not done.failures
-    budgets.clear()
-
-    def blocked(qa, qb, *, time_limit, **kw):
-        budgets.append(time_limit)
-        raise PlanningError("goal configuration is in collision")
-
-    monkeypatch.setattr(ex, "plan_segment", blocked)
-    assert ex.execute(sol, ur5, time_limit=0.5).failures and budgets == [0.5, 0.5]
+    done = ex.execute(sol, ur5, budget=PlanBudget(iterations=123, shortcuts=7))
+    assert budgets == [(123, 7, None)] * 2 and len(done.failures) == 2
+    assert "123 iterations" in done.failures[0].reason and done.execution_time is None

@@ -1,11 +1,9 @@
 """Tests for robotsp.planning with synthetic joint-space obstacles (no robot model needed)."""
 
-import time
-
 import numpy as np
 import pytest
 
-from robotsp.errors import PlanningError
+from robotsp.errors import NoPathError, PlanningError
 from robotsp.planning import PathKind, densify, interpolation_steps, plan_segment, straight_line_free
 from robotsp.timing import time_path
 
@@ -95,26 +93,55 @@ def test_start_or_goal_in_collision():
         plan_segment(qa, qb, in_collision_batch=balls(qa, 0.2), **kw)
 
 
-def test_enclosed_goal_fails_within_budget():
-    """A goal enclosed in a closed shell is unreachable: PlanningError once the time budget runs out."""
-    qb = np.array([0.5, 0.5])
+def _shell(qb, calls):
+    """A closed ring 0.2 <= |q - qb| <= 0.35 around the goal qb; counts the configurations checked."""
 
-    def shell(Q):  # ring 0.2 <= |q - qb| <= 0.35 around the goal
-        r = np.linalg.norm(np.atleast_2d(Q) - qb, axis=1)
+    def shell(Q):
+        Q = np.atleast_2d(Q)
+        calls.append(len(Q))
+        r = np.linalg.norm(Q - qb, axis=1)
         return (r >= 0.2) & (r <= 0.35)
 
-    t0 = time.perf_counter()
-    with pytest.raises(PlanningError, match="no collision-free path"):
-        plan_segment(
-            np.array([-0.8, -0.8]),
-            qb,
-            in_collision_batch=shell,
-            lower=[-1, -1],
-            upper=[1, 1],
-            weights=[1.0, 0.5],
-            time_limit=0.3,
-        )
-    assert time.perf_counter() - t0 < 5.0
+    return shell
+
+
+def test_enclosed_goal_fails_within_its_iteration_budget():
+    """A goal enclosed in a closed shell is unreachable: NoPathError naming the iteration budget, after
+    the same work on every run (so on every machine), and more work for a larger budget."""
+    qb = np.array([0.5, 0.5])
+    kw = dict(lower=[-1, -1], upper=[1, 1], weights=[1.0, 0.5], seed=4)
+    work = []
+    for iterations in (60, 60, 240):
+        calls = []
+        with pytest.raises(NoPathError, match=f"within {iterations} iterations"):
+            plan_segment(
+                np.array([-0.8, -0.8]), qb, in_collision_batch=_shell(qb, calls), iterations=iterations, **kw
+            )
+        work.append(sum(calls))
+    assert work[0] == work[1] < work[2]
+
+
+def test_iterations_are_counted_by_the_termination_condition(monkeypatch):
+    """RRT-Connect asks its termination condition once per iteration: a budget of N stops it after N
+    asks (plus the one that says stop), and a found path reports at most N iterations used."""
+    import robotsp.planning as pl
+
+    seen = []
+
+    class Spy(pl._WorkBudget):
+        def __init__(self, iterations, time_limit):
+            super().__init__(iterations, time_limit)
+            seen.append(self)
+
+    monkeypatch.setattr(pl, "_WorkBudget", Spy)
+    qb = np.array([0.5, 0.5])
+    with pytest.raises(NoPathError):
+        plan_segment(np.array([-0.8, -0.8]), qb, in_collision_batch=_shell(qb, []), lower=[-1, -1],
+                     upper=[1, 1], weights=[1.0, 0.5], iterations=37)  # fmt: skip
+    assert seen[-1].used == 38
+    qa, qb = -0.8 * np.ones(6), 0.8 * np.ones(6)
+    seg = plan_segment(qa, qb, in_collision_batch=balls(np.zeros(6), 0.6), lower=LO6, upper=HI6, weights=W6)
+    assert seg.kind is PathKind.RRT_CONNECT and 1 <= seg.iterations <= seen[-1].used
 
 
 def test_same_seed_same_path():
