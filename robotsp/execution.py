@@ -55,15 +55,16 @@ class LegPlanner:
         self.cpu["plan"] += time.process_time() - t0
         return free
 
-    def plan(self, qa, qb, seed: int) -> PlannedLeg:
+    def plan(self, qa, qb, seed: int, budget: PlanBudget | None = None) -> PlannedLeg:
         """The leg qa -> qb: straight joint line where free, else RRT-Connect and shortcutting (seed
-        ``seed``), timed under the robot's limits; a failure is recorded, not raised."""
+        ``seed``, within ``budget``, default the planner's), timed under the robot's limits; a failure is
+        recorded, not raised."""
         r, w = self.robot, self.robot.joint_weights
         t0 = time.process_time()
         try:
             seg = plan_segment(qa, qb, in_collision_batch=self.worker.in_collision_until_first, lower=r.lower,
                                upper=r.upper, weights=w, max_displacement=self.max_displacement, seed=seed,
-                               **self.budget.kwargs())  # fmt: skip
+                               **(budget or self.budget).kwargs())  # fmt: skip
         except PlanningError as e:
             self.cpu["plan"] += time.process_time() - t0
             return PlannedLeg(None, None, str(e), unconnectable=isinstance(e, NoPathError))

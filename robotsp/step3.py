@@ -1,8 +1,9 @@
 """Step 3 that does not give up on a leg: plan the legs, forbid the configuration pairs the planner could
 not connect and re-run Step 2, move a target that cannot be connected from any of its configurations to
 another place in the order (and only then, if asked, drop it); and planner-aware sequencing: re-run Step 2
-with each planned leg's cost scaled by its planned over its straight-line duration, until it stops
-changing. Every budget counts work (planner iterations, repair and sequencing rounds), never seconds."""
+on execution time (straight-line durations, the planned duration of each leg that needed RRT-Connect) until
+it stops changing. Every budget counts work (planner iterations, repair and sequencing rounds), never
+seconds."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from enum import Enum
 import numpy as np
 
 from .execution import MAX_DISPLACEMENT, LegPlanner, PlannedLeg
+from .metrics import pairwise_cost
 from .planning import PathKind, PlanBudget
 from .problem import Problem
 from .robot import RobotWorker
@@ -31,6 +33,8 @@ TRIES = 4
 ROUNDS = 40
 #: places in the order tried for a target that cannot be connected where it is
 PLACES = 12
+#: a leg planned only to see whether it is faster gets 1/EXPLORE of the planner's iterations
+EXPLORE = 4
 #: planned over straight-line duration assumed for a blocked straight line before any leg was planned
 GUESS_RATIO = 1.5
 
@@ -56,8 +60,9 @@ class _Edge(Enum):
     """What Step 2 is told of a configuration pair beyond its metric cost."""
 
     BLOCKED = "blocked"  # the planner could not connect it: +inf
-    PLANNED = "planned"  # planned with RRT-Connect: its cost scaled by planned over straight duration
-    GUESSED = "guessed"  # its straight line is blocked, not planned yet: the typical scale of planned legs
+    PLANNED = "planned"  # planned with RRT-Connect: its planned duration
+    GUESSED = "guessed"  # straight line blocked, not planned yet: its straight duration times the typical
+    # planned-over-straight ratio
 
 
 class _Legs:
@@ -77,16 +82,20 @@ class _Legs:
     def _tell(self, key, edge: _Edge, cost: float) -> None:
         self.edges.setdefault(key[::2], {})[key[1::2]] = (edge, cost)
 
-    def _proxy(self, qa, qb) -> float:
-        return float(self.problem.cost(qa[None], qb[None])[0, 0])
+    def duration(self, A: np.ndarray, B: np.ndarray) -> np.ndarray:
+        """(len(A), len(B)) straight-line durations: what planner-aware Step 2 minimises, with overrides."""
+        r = self.problem.robot
+        return pairwise_cost("linear", A, B, velocity=r.velocity, acceleration=r.acceleration,
+                             weights=r.joint_weights)  # fmt: skip
 
-    def plan(self, key: tuple[int, int, int, int]) -> PlannedLeg:
-        """The leg ``key``, planned (seeded by the seed and the pair) the first time it is asked for."""
+    def plan(self, key: tuple[int, int, int, int], budget: PlanBudget | None = None) -> PlannedLeg:
+        """The leg ``key``, planned (seeded by the seed and the pair; within ``budget``, default the
+        planner's) the first time it is asked for."""
         if key not in self.done:
             la, ia, lb, ib = key
             seed = int(np.random.SeedSequence([self.seed, la + 1, ia, lb + 1, ib]).generate_state(1)[0])
             qa, qb = self.config(la, ia), self.config(lb, ib)
-            leg = self.planner.plan(qa, qb, seed % MAX_SEED)
+            leg = self.planner.plan(qa, qb, seed % MAX_SEED, budget)
             self.done[key] = leg
             if leg.failed:  # no path in the budget, or no timing: either way, another pair is needed
                 self._tell(key, _Edge.BLOCKED, np.inf)
@@ -99,7 +108,7 @@ class _Legs:
                 straight = time_straight(qa, qb, r.velocity, r.acceleration).duration
                 ratio = leg.trajectory.duration / straight if straight > 0 else 1.0
                 self.ratios.append(ratio)
-                self._tell(key, _Edge.PLANNED, self._proxy(qa, qb) * ratio)
+                self._tell(key, _Edge.PLANNED, leg.trajectory.duration)
         return self.done[key]
 
     def _block_all(self, la: int, lb: int) -> None:
@@ -123,7 +132,7 @@ class _Legs:
             self.plan(key)
             return True
         ratio = float(np.median(self.ratios)) if self.ratios else GUESS_RATIO
-        self._tell(key, _Edge.GUESSED, self._proxy(qa, qb) * ratio)
+        self._tell(key, _Edge.GUESSED, float(self.duration(qa[None], qb[None])[0, 0]) * ratio)
         return False
 
     def overrides(self, rows: np.ndarray, aware: bool) -> dict:
@@ -172,7 +181,7 @@ class _Search:
                 [p.layers.layer(r) for r in rows],
                 p.home,
                 p.home,
-                p.cost,
+                self.legs.duration if aware else p.cost,
                 overrides=self.legs.overrides(rows, aware),
             )
         finally:
@@ -184,7 +193,7 @@ class _Search:
         keys = _keys(self.rows, self.choice)
         return [k for k, key in enumerate(keys) if self.legs.plan(key).failed]
 
-    def repair(self, aware: bool) -> bool:
+    def repair(self) -> bool:
         """Plan, forbid what could not be connected, re-run Step 2 (moving or dropping a target it cannot
         reach), until every leg is planned (True) or the repairs run out or nothing avoids a pair (False)."""
         while True:
@@ -196,9 +205,9 @@ class _Search:
             self.repaired += len(failed)
             self.reruns += 1
             try:
-                self.choice = self.step2(self.rows, aware)
+                self.choice = self.step2(self.rows, aware=False)
             except BlockedError as e:
-                if aware or not self._move_around(e.layer):
+                if not self._move_around(e.layer):
                     return False
 
     def _move_around(self, position: int) -> bool:
@@ -266,7 +275,7 @@ def plan_motion(
     rows = np.array([index[int(t)] for t in solution.order], dtype=np.intp)
     choice = _local_choice(problem, rows, solution.configurations)
     s = _Search(legs, rows, choice, options)
-    complete = s.repair(aware=False)
+    complete = s.repair()
     before = s.execution_time() if complete else None
     rounds, converged = 0, False
     if complete:
@@ -282,6 +291,8 @@ def _planner_aware(s: _Search) -> tuple[int, bool]:
     sequence. (rounds run, converged)."""
     best = (s.execution_time(), s.choice)
     rounds, converged = 0, False
+    b = s.options.budget
+    explore = replace(b, iterations=max(1, b.iterations // EXPLORE))
     while rounds < s.options.rounds:
         rounds += 1
         try:
@@ -296,7 +307,7 @@ def _planner_aware(s: _Search) -> tuple[int, bool]:
             continue  # Step 2 again, with the guesses of the pairs it picked
         s.planning_rounds += 1
         for k in keys:
-            s.legs.plan(k)
+            s.legs.plan(k, explore)
         if any(s.legs.done[k].failed for k in keys):
             continue
         s.choice = choice

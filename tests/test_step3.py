@@ -82,7 +82,7 @@ class FakePlanner:
     def straight_free(self, qa, qb):
         return not self.slow(qa, qb) and _pair(qa, qb) not in self.blocked
 
-    def plan(self, qa, qb, seed):
+    def plan(self, qa, qb, seed, budget=None):
         FakePlanner.calls.append(_pair(qa, qb))
         r = self.robot
         if _pair(qa, qb) in self.blocked:
