@@ -488,3 +488,36 @@ def test_pipe_rack_end_to_end(tmp_path):
     assert "verdict: PASS" in report and f"{len(d['order'])} of {len(d['order'])}" in report
     clearance = float(re.search(r"worst clearance to obstacles: ([0-9.]+) mm", report).group(1))
     assert clearance >= 4.9
+
+
+def _solve_files(tmp_path, cell, tasks) -> tuple[dict, bytes]:
+    """robotsp solve in a fresh process: its JSON without the CPU times, and its trajectory file's bytes."""
+    out, traj = tmp_path / "s.json", tmp_path / "t.csv"
+    args = ["solve", "--cell", str(cell), "--tasks", str(tasks), "--skip-unreachable", "--out", str(out),
+            "--trajectory", str(traj)]  # fmt: skip
+    r = subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(out.read_text())
+    d.pop("cpu_time"), d.pop("stage_cpu_time")
+    return d, traj.read_bytes()
+
+
+def test_pipe_rack_is_the_same_idle_and_with_every_core_busy(tmp_path):
+    """A smaller pipe rack solved twice in fresh processes, the second time with a busy loop on every core:
+    byte-identical trajectory files and identical solution JSON but for the CPU times, legs that needed
+    RRT-Connect included (the planner's budget counts iterations, not seconds)."""
+    import os
+
+    cell, tasks = pipe_rack(tmp_path, rings=4)
+    (tmp_path / "idle").mkdir(), (tmp_path / "busy").mkdir()
+    idle = _solve_files(tmp_path / "idle", cell, tasks)
+    spin = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(os.cpu_count() or 2)]
+    try:
+        busy = _solve_files(tmp_path / "busy", cell, tasks)
+    finally:
+        for p in spin:
+            p.kill()
+            p.wait()
+    assert idle[0]["status"] == "complete" and "rrt_connect" in {s["kind"] for s in idle[0]["segments"]}
+    assert idle[0] == busy[0]
+    assert idle[1] == busy[1]

@@ -214,3 +214,48 @@ def test_json_records_step3(fake, small):
     d = json.loads(step3.plan_motion(sol, problem).to_json())
     assert {"legs_repaired", "rounds", "execution_time_before", "execution_time_after"} <= set(d["step3"])
     assert d["step3"]["execution_time_after"] == pytest.approx(d["execution_time"])
+
+
+def test_allow_incomplete_writes_every_planned_leg_and_names_the_missing(fake, tmp_path, capsys, monkeypatch):
+    """No leg into or out of hole 1 can be planned: solve exits 1 and writes no trajectory; with
+    --allow-incomplete it exits 0, the trajectory file holds exactly the planned legs, and the JSON and
+    stderr list the missing ones."""
+    from robotsp.cell import default_cell
+    from robotsp.cli import main
+    from robotsp.tasks import airbus_panel
+
+    cell = default_cell()
+    tasks = cell.targets(airbus_panel().first(3))
+    robot = cell.robot
+
+    def near_hole_1(q):
+        d = np.linalg.norm(tasks.tool_positions - robot.tool_pose(q)[:3, 3], axis=1)
+        return d.min() < 1e-6 and int(np.argmin(d)) == 1
+
+    def blocked_pair(qa, qb):
+        return near_hole_1(qa) or near_hole_1(qb)
+
+    class Blocking(FakePlanner):
+        def straight_free(self, qa, qb):
+            return not blocked_pair(qa, qb)
+
+        def plan(self, qa, qb, seed, budget=None):
+            if blocked_pair(qa, qb):
+                return PlannedLeg(None, None, "RRT-Connect found no collision-free path (test)", True)
+            return super().plan(qa, qb, seed, budget)
+
+    monkeypatch.setattr(step3, "LegPlanner", Blocking)
+    out, traj = tmp_path / "s.json", tmp_path / "t.csv"
+    args = ["solve", "--first", "3", "--out", str(out), "--trajectory", str(traj)]
+    assert main(args) == 1 and not traj.exists()
+    assert "no trajectory written" in capsys.readouterr().err
+    assert main([*args, "--allow-incomplete"]) == 0
+    err = capsys.readouterr().err
+    d = json.loads(out.read_text())
+    missing = [(f["from"], f["to"]) for f in d["failures"]]
+    assert d["status"] == "incomplete" and missing and all(1 in m for m in missing)
+    assert all(f"{a} -> {b}" in err for a, b in missing) and "the planned legs only" in err
+    data = np.loadtxt(traj, delimiter=",", skiprows=1)
+    planned = {s["leg"] for s in d["segments"] if s["kind"] != "failed"}
+    assert set(data[:, -1].astype(int)) == planned and len(planned) == len(d["segments"]) - len(missing)
+    assert data[-1, 0] == pytest.approx(sum(s["duration"] for s in d["segments"] if s["duration"]), abs=1e-5)
