@@ -11,7 +11,6 @@ import time
 import numpy as np
 
 from robotsp import gtsp_search
-from robotsp.execution import execute
 from robotsp.experiments import subset
 from robotsp.methods import solve
 from robotsp.paper import SIZES as PAPER_SIZES
@@ -20,12 +19,13 @@ from robotsp.results import load_results
 from robotsp.robot import load_robot
 from robotsp.robots import DEFAULT_ROBOT
 from robotsp.scene import default_scene
+from robotsp.step3 import plan_motion
 from robotsp.tasks import airbus_panel
 
 SIZES = (10,) + PAPER_SIZES
 #: the robot of the committed comparison results
 ROBOT = DEFAULT_ROBOT
-TIME_LIMIT = 2.0  # CPU seconds for robotsp_plus (Steps 1–2 and the search)
+ROUNDS = 200  # robotsp_plus's work budget: rounds of its search (the same answer on any machine)
 
 
 def _baselines() -> dict[int, tuple[str, float, float | None]]:
@@ -53,6 +53,13 @@ def _exec(sol) -> str:
     return "inf" if sol.execution_time is None else f"{sol.execution_time:6.2f}"
 
 
+def _step3(sol) -> str:
+    r = sol.step3
+    b, a = r["execution_time_before"], r["execution_time_after"]
+    times = "n/a" if b is None or a is None else f"{b:.2f} -> {a:.2f}"
+    return f"{r['legs_repaired']} repaired, {r['rounds']} rounds, {times}"
+
+
 def run() -> list[str]:
     base = _baselines()
     panel = airbus_panel()
@@ -67,8 +74,8 @@ def run() -> list[str]:
         f"{'exec diff':>9}"
     )
     title = (
-        f"{ROBOT}, pi/4, max_joint_diff, random subsets (seed 0); robotsp_plus limit {TIME_LIMIT:g} s "
-        "CPU; goals: cost <= best GTSP at every n, within 1 % of exact at 10, <= 21.2 at 245"
+        f"{ROBOT}, pi/4, max_joint_diff, random subsets (seed 0); robotsp_plus {ROUNDS} rounds; "
+        "goals: cost <= best GTSP at every n, within 1 % of exact at 10, <= 21.2 at 245"
     )
     compiled = (
         f"kernel's first call in this process: {first:.2f} s CPU (of which {warm:.2f} s compiling or "
@@ -76,16 +83,17 @@ def run() -> list[str]:
     )
     legend = (
         "cost = C-space cost; cpu = the method's CPU s without IK; "
-        "exec = task execution time after Step 3 (s)"
+        "exec = task execution time after Step 3 (s); step 3 = legs repaired, rounds, exec before -> after "
+        "planner-aware sequencing"
     )
     lines = [title, compiled, legend, header]
     curve = None
     for n in SIZES:
         problem = make_problem(subset(panel, n, seed=0), robot)
         r = solve(None, problem=problem)
-        p = solve(None, problem=problem, method="robotsp_plus", seed=0, time_limit=TIME_LIMIT)
+        p = solve(None, problem=problem, method="robotsp_plus", seed=0, rounds=ROUNDS)
         cpu_r, cpu_p = _method_cpu(r), _method_cpu(p)
-        r, p = execute(r, robot, seed=0), execute(p, robot, seed=0)
+        r, p = plan_motion(r, problem, seed=0), plan_motion(p, problem, seed=0)
         name, gcost, exact = base.get(n, ("-", float("nan"), None))
         diff = (
             ""
@@ -96,7 +104,8 @@ def run() -> list[str]:
             f"{n:>4} {r.cspace_cost:8.3f} {p.cspace_cost:8.3f} "
             f"{100 * (p.cspace_cost / r.cspace_cost - 1):+7.1f}% {name:>11} {gcost:8.3f} "
             f"{p.cspace_cost / gcost:9.3f} {'-' if exact is None else f'{exact:.3f}':>7} "
-            f"{cpu_r:8.3f} {cpu_p:8.3f} {_exec(r):>9} {_exec(p):>9} {diff:>9}"
+            f"{cpu_r:8.3f} {cpu_p:8.3f} {_exec(r):>9} {_exec(p):>9} {diff:>9}  "
+            f"step 3: {_step3(r)} | {_step3(p)}"
         )
         curve = p.info["anytime"]
     lines.append(

@@ -1,44 +1,94 @@
-"""RoboTSP Steps 1–3 (planning + time parameterisation): CPU time and task execution time vs number of
-holes."""
+"""RoboTSP Steps 1–3 (planning, repair, planner-aware sequencing, time parameterisation): CPU time, legs
+repaired, rounds of Step 3 and the execution time before and after planner-aware sequencing, on the 245
+holes (RoboTSP and RoboTSP+) and the pipe rack; then the execution time against the number of holes."""
 
 from __future__ import annotations
 
+import tempfile
 import time
 from collections import Counter
 
 import numpy as np
 
 from robotsp import make_problem, solve
-from robotsp.execution import execute
+from robotsp.bench.cell import pipe_rack
+from robotsp.cell import load_cell
 from robotsp.experiments import subset
 from robotsp.paper import COMPARISON, SIZES
 from robotsp.robot import load_robot
 from robotsp.robots import DEFAULT_ROBOT
 from robotsp.scene import default_scene
-from robotsp.tasks import airbus_panel
+from robotsp.step3 import plan_motion
+from robotsp.tasks import airbus_panel, load_tasks
 
 PAPER_EXECUTION = COMPARISON["robotsp"]["execution_time"]  # s, Denso VS060
+#: RoboTSP+'s work budget here (rounds of its search): the same answer on any machine
+PLUS_ROUNDS = 200
+
+
+def _record(label: str, sol, cpu: float) -> list[str]:
+    """Two lines: legs by kind, CPU; what Step 3 did (repairs, rounds, execution time before/after)."""
+    kinds = Counter("failed" if leg.kind is None else leg.kind.value for leg in sol.legs)
+    r = sol.step3
+    before, after = r["execution_time_before"], r["execution_time_after"]
+    change = "" if before is None or after is None else f" ({100 * (after / before - 1):+.1f} %)"
+    fmt = lambda t: "n/a" if t is None else f"{t:.2f} s"  # noqa: E731
+    return [
+        f"{label}: {len(sol.order)} targets, Steps 1-3 {cpu:.2f} s CPU incl. IK; legs "
+        f"{kinds.get('straight', 0)} straight, {kinds.get('rrt_connect', 0)} RRT-Connect, {len(sol.failures)} failed of {len(sol.legs)}",
+        f"  step 3: {r['legs_repaired']} legs repaired ({r['step2_reruns']} Step 2 re-runs), targets moved "
+        f"{r['targets_moved'] or 'none'}, dropped {r['targets_dropped'] or 'none'}; {r['rounds']} rounds of "
+        f"planner-aware Step 2 ({r['planning_rounds']} planning, converged {r['converged']}), "
+        f"{r['legs_planned']} legs planned; execution time {fmt(before)} before, {fmt(after)} after{change}",
+        "  stages: " + ", ".join(f"{k} {v:.3f} s" for k, v in sol.stage_cpu.items()),
+    ]
+
+
+def _holes() -> tuple[list[str], dict]:
+    panel = airbus_panel()
+    robot = load_robot(DEFAULT_ROBOT, default_scene(panel))
+    lines, times = [], {}
+    for method, options in (("robotsp", {}), ("robotsp_plus", {"rounds": PLUS_ROUNDS})):
+        t0 = time.process_time()
+        problem = make_problem(panel, robot)
+        sol = plan_motion(solve(None, problem=problem, method=method, **options), problem, seed=0)
+        cpu = time.process_time() - t0
+        lines += _record(f"245 holes, pi/4, {method} {options or ''}".rstrip(), sol, cpu)
+        times[method] = sol.execution_time
+    if None not in times.values():
+        lines.append(
+            f"RoboTSP+ execution time {100 * (times['robotsp_plus'] / times['robotsp'] - 1):+.1f} % against "
+            "RoboTSP's (goal <= -15 %)"
+        )
+    return lines, times
+
+
+def _pipe_rack() -> list[str]:
+    with tempfile.TemporaryDirectory() as tmp:
+        cell_file, tasks_file = pipe_rack(tmp)
+        cell, tasks = load_cell(str(cell_file)), load_tasks(str(tasks_file))
+        t0 = time.process_time()
+        problem = make_problem(tasks, cell, skip_unreachable=True)
+        sol = plan_motion(solve(None, problem=problem), problem, seed=0)
+        return _record("pipe rack", sol, time.process_time() - t0)
 
 
 def run() -> list[str]:
+    lines, _ = _holes()
+    lines += _pipe_rack()
     panel = airbus_panel()
     robot = load_robot(DEFAULT_ROBOT, default_scene(panel))
-    t0 = time.process_time()
-    sol = execute(solve(panel, robot, step_size=np.pi / 4), robot, seed=0)
-    total = time.process_time() - t0
-    kinds = Counter("failed" if leg.kind is None else leg.kind.value for leg in sol.legs)
-    ct = sol.stage_cpu
-    lines = [
-        f"245 holes, pi/4: Steps 1-3 {total:.2f} s CPU incl. IK (goal <= 10 s; paper 22 s, i7 + OpenRAVE)",
-        "  stages: " + ", ".join(f"{k} {v:.3f} s" for k, v in ct.items()),
-        f"  legs: {kinds.get('straight', 0)} straight, {kinds.get('rrt_connect', 0)} RRT-Connect, "
-        f"{len(sol.failures)} failed of {len(sol.legs)} "
-        f"({100 * kinds.get('straight', 0) / len(sol.legs):.1f} % straight)",
-        f"execution time by number of holes (random subsets, seed 0; ours {DEFAULT_ROBOT}, paper VS060):",
-    ]
+    lines.append(
+        f"execution time by number of holes (random subsets, seed 0; ours {DEFAULT_ROBOT}, paper VS060):"
+    )
     for n, paper in zip(SIZES, PAPER_EXECUTION):
-        tasks = subset(panel, n, seed=0)
-        s = execute(solve(tasks, problem=make_problem(tasks, robot)), robot, seed=0)
+        problem = make_problem(subset(panel, n, seed=0), robot, step_size=np.pi / 4)
+        s = plan_motion(solve(None, problem=problem), problem, seed=0)
         et = "inf (incomplete)" if s.execution_time is None else f"{s.execution_time:6.1f} s"
         lines.append(f"  n={n:3d}: {et}  (paper {paper} s)  CPU {s.cpu_time:.2f} s")
     return lines
+
+
+if __name__ == "__main__":
+    for line in run():
+        print(line, flush=True)

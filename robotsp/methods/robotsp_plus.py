@@ -12,11 +12,15 @@ from ..problem import Problem
 from ..solution import Solution
 from ..tsp import TSP_SOLVERS, solve_tsp
 
+#: CPU seconds of Steps 1–2 and the search when neither a time limit nor a number of rounds is given
+DEFAULT_TIME_LIMIT = 2.0
+
 
 class RoboTSPPlus:
     """RoboTSP's order and configurations, improved by 2-opt, Or-opt and swap moves with the touched
     targets' configurations re-chosen, alternating with Step 2's exact configuration choice, and kicked
-    while the CPU budget (``time_limit`` s, Steps 1–2 included) or ``rounds`` last."""
+    while the CPU budget (``time_limit`` s, Steps 1–2 included) or ``rounds`` last. ``rounds`` alone is a
+    work budget: the same answer on any machine; neither given: DEFAULT_TIME_LIMIT s."""
 
     name = "robotsp_plus"
 
@@ -25,11 +29,13 @@ class RoboTSPPlus:
         problem: Problem,
         *,
         seed: int = 0,
-        time_limit: float | None = 2.0,
+        time_limit: float | None = None,
         rounds: int | None = None,
         tsp: str = "two_opt",
     ) -> Solution:
         TSP_SOLVERS.get(tsp)
+        if time_limit is None and rounds is None:
+            time_limit = DEFAULT_TIME_LIMIT
         t0 = time.process_time()
         tour = solve_tsp(problem.task_points(), solver=tsp, start=0, seed=seed)
         rows = np.asarray(tour.tour[1:], dtype=np.int64) - 1
