@@ -27,7 +27,7 @@ PLUS_ROUNDS = 200
 
 
 def _record(label: str, sol, cpu: float) -> list[str]:
-    """Two lines: legs by kind, CPU; what Step 3 did (repairs, rounds, execution time before/after)."""
+    """Three lines: legs by kind, CPU; what Step 3 did (repairs, rounds, execution time before/after)."""
     kinds = Counter("failed" if leg.kind is None else leg.kind.value for leg in sol.legs)
     r = sol.step3
     before, after = r["execution_time_before"], r["execution_time_after"]
@@ -35,7 +35,8 @@ def _record(label: str, sol, cpu: float) -> list[str]:
     fmt = lambda t: "n/a" if t is None else f"{t:.2f} s"  # noqa: E731
     return [
         f"{label}: {len(sol.order)} targets, Steps 1-3 {cpu:.2f} s CPU incl. IK; legs "
-        f"{kinds.get('straight', 0)} straight, {kinds.get('rrt_connect', 0)} RRT-Connect, {len(sol.failures)} failed of {len(sol.legs)}",
+        f"{kinds.get('straight', 0)} straight, {kinds.get('rrt_connect', 0)} RRT-Connect, "
+        f"{len(sol.failures)} failed of {len(sol.legs)}",
         f"  step 3: {r['legs_repaired']} legs repaired ({r['step2_reruns']} Step 2 re-runs), targets moved "
         f"{r['targets_moved'] or 'none'}, dropped {r['targets_dropped'] or 'none'}; {r['rounds']} rounds of "
         f"planner-aware Step 2 ({r['planning_rounds']} planning, converged {r['converged']}), "
