@@ -259,3 +259,13 @@ def test_allow_incomplete_writes_every_planned_leg_and_names_the_missing(fake, t
     planned = {s["leg"] for s in d["segments"] if s["kind"] != "failed"}
     assert set(data[:, -1].astype(int)) == planned and len(planned) == len(d["segments"]) - len(missing)
     assert data[-1, 0] == pytest.approx(sum(s["duration"] for s in d["segments"] if s["duration"]), abs=1e-5)
+
+
+@pytest.mark.parametrize("value", ["0", "-3", "100000000"])
+def test_plan_iterations_out_of_range_is_one_line(value, capsys):
+    """--plan-iterations must be a whole number in range: one line naming it, exit 2."""
+    from robotsp.cli import EXIT_BAD_INPUT, main
+
+    assert main(["solve", "--first", "2", "--plan-iterations", value]) == EXIT_BAD_INPUT
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--plan-iterations" in err[0]
