@@ -23,7 +23,7 @@ CollisionBatch = Callable[[np.ndarray], np.ndarray]
 #: Random shortcut attempts after greedy vertex reduction (iteration-bounded, hence deterministic).
 SHORTCUT_ATTEMPTS = 100
 #: RRT-Connect iterations per leg: the planner's budget, counted in work so every machine gives one answer.
-RRT_ITERATIONS = 4000
+RRT_ITERATIONS = 2000
 #: Most RRT-Connect iterations a leg may be given.
 MAX_ITERATIONS = 10**7
 #: Largest optional wall-clock cap per leg (s): OMPL's termination condition overflows far above it.

@@ -34,7 +34,7 @@ ROUNDS = 40
 #: places in the order tried for a target that cannot be connected where it is
 PLACES = 12
 #: a leg planned only to see whether it is faster gets 1/EXPLORE of the planner's iterations
-EXPLORE = 4
+EXPLORE = 8
 #: planned over straight-line duration assumed for a blocked straight line before any leg was planned
 GUESS_RATIO = 1.5
 
