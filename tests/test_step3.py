@@ -269,3 +269,24 @@ def test_plan_iterations_out_of_range_is_one_line(value, capsys):
     assert main(["solve", "--first", "2", "--plan-iterations", value]) == EXIT_BAD_INPUT
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--plan-iterations" in err[0]
+
+
+def test_robotsp_plus_rounds_alone_are_a_work_budget(monkeypatch, small):
+    """RoboTSP+ with ``rounds`` and no time limit runs its search with no clock at all; with neither it
+    falls back to its default CPU budget."""
+    import robotsp.methods.robotsp_plus as plus
+
+    seen = []
+    real = plus.improve
+
+    def spy(*a, **kw):
+        seen.append((kw["time_limit"], kw["rounds"]))
+        return real(*a, **kw)
+
+    monkeypatch.setattr(plus, "improve", spy)
+    problem, _ = small
+    a = solve(None, problem=problem, method="robotsp_plus", rounds=3)
+    b = solve(None, problem=problem, method="robotsp_plus", rounds=3)
+    assert seen[0] == (None, 3) and np.array_equal(a.order, b.order) and a.cspace_cost == b.cspace_cost
+    solve(None, problem=problem, method="robotsp_plus")
+    assert seen[-1][1] is None and 0 < seen[-1][0] < plus.DEFAULT_TIME_LIMIT
