@@ -68,7 +68,8 @@ class Solution:
     method produced no sequence; ``legs`` is None until Step 3 ran. ``stage_cpu`` holds CPU seconds per
     stage (``cpu_time`` is their total); ``robot`` records the robot (name or URDF, flange frame, TCP pose in
     the flange frame, base pose) and ``targets`` the visited targets in order (positions, directions,
-    orientations when fixed, standoff), so that anyone can check the solution with their own kinematics."""
+    orientations when fixed, standoff), so that anyone can check the solution with their own kinematics;
+    ``step3`` what Step 3's repair and planner-aware sequencing did (``robotsp.step3.plan_motion``)."""
 
     method: str
     order: np.ndarray | None
