@@ -21,16 +21,17 @@ from tqdm.auto import tqdm
 from . import paper
 from .cell import Cell, default_cell
 from .errors import InputError
-from .execution import execute
 from .gtsp import LKH_EFFORT
 from .methods import METHODS, solve
 from .metrics import METRICS
 from .paper import DIVISORS, SIZES, step_label
+from .planning import PlanBudget
 from .problem import Problem, make_problem
 from .results import frame, gap
 from .robot import Robot
 from .robots import DEFAULT_ROBOT, ROBOTS
 from .solution import Solution
+from .step3 import Step3Options, plan_motion
 from .tasks import Tasks, airbus_panel
 from .tsp import TSP_SOLVERS, solve_tsp
 from .validate import integer, optional_positive, positive
@@ -266,8 +267,13 @@ def tsp_benchmark(
 
 def _metric_case(n: int, metric: str, step_size: float, seed: int, plan_time: float, robot: str) -> dict:
     problem, arm = _setup(n, seed, step_size, robot, metric)
-    sol = execute(solve(problem.tasks, problem=problem), arm, seed=seed, time_limit=plan_time)
+    sol = _step3(solve(problem.tasks, problem=problem), problem, seed, plan_time)
     return {**_row(sol, n=n, robot=robot, metric=metric), "cpu_time": sol.stage_cpu["sequence"]}
+
+
+def _step3(sol: Solution, problem: Problem, seed: int, plan_time: float | None) -> Solution:
+    """Step 3 under its work budgets (``plan_time``: an optional wall-clock cap per leg on top)."""
+    return plan_motion(sol, problem, seed=seed, options=Step3Options(budget=PlanBudget(time_limit=plan_time)))
 
 
 def _row(sol: Solution, **fields) -> dict:
@@ -303,7 +309,7 @@ def metric_benchmark(
     *,
     step_size: float = np.pi / 4,
     seed: int = 0,
-    plan_time: float = 2.0,
+    plan_time: float | None = None,
     robot: str = DEFAULT_ROBOT,
     n_jobs: int = 1,
     scheduler=None,
@@ -313,7 +319,8 @@ def metric_benchmark(
     cpu_time (Step 2: edge costs + DP, s), cspace_cost (in that metric), execution_time (Step 3, s; NaN if a
     leg failed), failures, num_configurations."""
     sizes, metrics = _check_sizes(sizes), _check_names(metrics, METRICS, "metrics")
-    seed, step_size, plan_time = _check_options(seed, n_jobs, robot, step_size=step_size, plan_time=plan_time)
+    seed, step_size = _check_options(seed, n_jobs, robot, step_size=step_size)
+    plan_time = optional_positive(plan_time, "plan_time")
     cases = [
         {"n": n, "metric": m, "step_size": step_size, "seed": seed, "plan_time": plan_time, "robot": robot}
         for n in sizes
@@ -328,7 +335,7 @@ def metric_benchmark(
 def _step_case(n: int, divisor: int, seed: int, plan_time: float, robot: str) -> dict:
     """RoboTSP's Steps 1–3 on the seeded n-hole subset at the free-DoF step π / divisor."""
     problem, arm = _setup(n, seed, np.pi / divisor, robot)
-    sol = execute(solve(problem.tasks, problem=problem), arm, seed=seed, time_limit=plan_time)
+    sol = _step3(solve(problem.tasks, problem=problem), problem, seed, plan_time)
     return _row(sol, n=n, robot=robot, divisor=divisor)
 
 
@@ -337,7 +344,7 @@ def discretization_benchmark(
     divisors: Sequence[int] = DIVISORS,
     *,
     seed: int = 0,
-    plan_time: float = 2.0,
+    plan_time: float | None = None,
     robot: str = DEFAULT_ROBOT,
     n_jobs: int = 1,
     scheduler=None,
@@ -347,7 +354,8 @@ def discretization_benchmark(
     num_configurations (Table I), cpu_time (Steps 1–3 incl. IK, s), execution_time (s; NaN if a leg
     failed)."""
     sizes, divisors = _check_sizes(sizes), _check_divisors(divisors)
-    seed, plan_time = _check_options(seed, n_jobs, robot, plan_time=plan_time)
+    (seed,) = _check_options(seed, n_jobs, robot)
+    plan_time = optional_positive(plan_time, "plan_time")
     cases = [
         {"n": n, "divisor": d, "seed": seed, "plan_time": plan_time, "robot": robot}
         for n in sizes
@@ -365,7 +373,7 @@ def _comparison_case(
     """One row of the comparison: ``solver`` (a METHODS name) with ``options``, reported as ``method``."""
     problem, arm = _setup(n, seed, np.pi / 4, robot)
     sol = solve(problem.tasks, problem=problem, method=solver, seed=seed, **options)
-    return _row(execute(sol, arm, seed=seed, time_limit=plan_time), n=n, robot=robot, method=method)
+    return _row(_step3(sol, problem, seed, plan_time), n=n, robot=robot, method=method)
 
 
 def comparison_benchmark(
@@ -379,7 +387,7 @@ def comparison_benchmark(
     plus_rounds: int | None = None,
     exact_max_targets: int = 10,
     seed: int = 0,
-    plan_time: float = 2.0,
+    plan_time: float | None = None,
     robot: str = DEFAULT_ROBOT,
     n_jobs: int = 1,
     scheduler=None,
@@ -394,9 +402,8 @@ def comparison_benchmark(
     ``gtsp_lkh<trials>``, where n <= lkh_trials_max_targets (a work budget: the same answer on any
     machine). ``plus_rounds``: RoboTSP+ stops after that many rounds, not at its CPU time limit."""
     sizes, methods = _check_sizes(sizes), _check_names(methods, METHODS, "methods")
-    seed, gtsp_time_limit, plan_time = _check_options(
-        seed, n_jobs, robot, gtsp_time_limit=gtsp_time_limit, plan_time=plan_time
-    )
+    seed, gtsp_time_limit = _check_options(seed, n_jobs, robot, gtsp_time_limit=gtsp_time_limit)
+    plan_time = optional_positive(plan_time, "plan_time")
     if (
         isinstance(exact_max_targets, bool)
         or not isinstance(exact_max_targets, Integral)
@@ -452,7 +459,7 @@ def robots_benchmark(
     *,
     n: int = 245,
     seed: int = 0,
-    plan_time: float = 2.0,
+    plan_time: float | None = None,
     n_jobs: int = 1,
     scheduler=None,
     progress: bool = True,
@@ -463,7 +470,8 @@ def robots_benchmark(
     NaN if a leg failed), cpu_time (Steps 1–3 incl. IK, s), failures."""
     robots = _check_names(robots, ROBOTS, "robots")
     divisors = _check_divisors(divisors)
-    seed, plan_time = _check_options(seed, n_jobs, plan_time=plan_time)
+    (seed,) = _check_options(seed, n_jobs)
+    plan_time = optional_positive(plan_time, "plan_time")
     (n,) = _check_sizes((n,))
     cases = [
         {"robot": r, "divisor": d, "n": n, "seed": seed, "plan_time": plan_time}

@@ -79,16 +79,20 @@ class Samples:
     joint_names: tuple[str, ...]
 
 
-def sample(solution, joint_names, dt: float = 0.005) -> Samples:
+def sample(solution, joint_names, dt: float = 0.005, *, partial: bool = False) -> Samples:
     """The samples of a complete solution's legs joined end to end, spaced by at most ``dt`` (s) in each
-    leg (the first sample of a leg is the last of the one before, so it is left out)."""
-    t, q, seg = solution.sample(dt)
+    leg (the first sample of a leg is the last of the one before, so it is left out); ``partial``: the
+    planned legs of an incomplete one, end to end."""
+    t, q, seg = solution.sample(dt, partial=partial)
     vel, acc = np.empty_like(q), np.empty_like(q)
-    starts = np.concatenate([[0.0], np.cumsum([leg.trajectory.duration for leg in solution.legs])])
+    start = 0.0
     for k, leg in enumerate(solution.legs):
+        if getattr(leg, "failed", False):
+            continue
         m = seg == k
-        local = t[m] - starts[k]
+        local = t[m] - start
         vel[m], acc[m] = leg.trajectory.velocities(local), leg.trajectory.accelerations(local)
+        start += leg.trajectory.duration
     names = tuple(joint_names)
     if len(names) != q.shape[1]:
         raise InputError(f"{len(names)} joint names for a trajectory of {q.shape[1]} joints")
