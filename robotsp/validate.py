@@ -92,3 +92,32 @@ def configurations(value, name: str, d: int | None = None) -> np.ndarray:
         row = int(np.flatnonzero(~np.isfinite(X).all(axis=1))[0])
         raise InputError(f"{name} contains NaN or infinite values (row {row})")
     return X
+
+
+def points(value, name: str = "points") -> np.ndarray:
+    """A finite, non-empty, C-contiguous float (n, d) array of points (a 1-D array is n points on a line)."""
+    p = np.asarray(value, dtype=float)
+    if p.ndim == 1:
+        p = p[:, None]
+    if p.ndim != 2 or len(p) < 1 or p.shape[1] < 1:
+        raise InputError(f"{name} must be a non-empty (n, d) array, got shape {p.shape}")
+    bad = np.flatnonzero(~np.isfinite(p).all(axis=1))
+    if bad.size:
+        raise InputError(f"{name}: point {bad[0]} has a NaN or infinite coordinate")
+    return np.ascontiguousarray(p)
+
+
+def permutation(value, name: str, n: int, what: str = "node") -> np.ndarray:
+    """An int64 array that visits each of 0 … n-1 once (``what`` names an entry in the messages)."""
+    t = np.asarray(value)
+    if t.shape != (n,) or (n and not np.issubdtype(t.dtype, np.integer)):
+        raise InputError(
+            f"{name} must be an integer array of length {n} (one entry per {what}), got {t.shape}"
+        )
+    if n and ((t < 0).any() or (t >= n).any()):
+        raise InputError(f"{name} has a {what} outside 0..{n - 1}")
+    seen = np.zeros(n, dtype=bool)
+    seen[t] = True
+    if not seen.all():
+        raise InputError(f"{name} is not a permutation: {what} {int(np.flatnonzero(~seen)[0])} is missing")
+    return t.astype(np.int64)

@@ -1,4 +1,4 @@
-"""Tests for robotsp.gtsp_search (RoboTSP+): the GTSP local search, checked against Held-Karp, Step 2's
+"""Tests for robotsp.gtsp.search (RoboTSP+): the GTSP local search, checked against Held-Karp, Step 2's
 dynamic programme and costs recomputed from scratch, on synthetic layers and on the UR5 at the panel."""
 
 from itertools import pairwise
@@ -10,7 +10,7 @@ from robotsp import make_problem, solve
 from robotsp.errors import InputError
 from robotsp.experiments import subset
 from robotsp.gtsp import solve_gtsp
-from robotsp.gtsp_search import (
+from robotsp.gtsp.search import (
     ALL_MOVES,
     Move,
     SearchResult,
@@ -257,3 +257,34 @@ def test_bad_input_raises():
         improve(layers, home, cost, order, rounds=1, moves=["two_opt"])
     with pytest.raises(InputError, match="layer 2"):
         improve(layers[:2] + [np.zeros((0, 6))] + layers[3:], home, cost, order, rounds=1)
+
+
+# cost, start cost and sha256 of the printed order and choice lists, recorded from the search before it became
+# a package (seed 3, Step 1 by two_opt with seed 0, UR5 at pi/4, max_joint_diff)
+RECORDED = {
+    50: (200, 11.80670985872082, 13.549338188133675,
+         "5db3e1336c58150bc0b7992b6a3f52d3e35da2676feb1cd1b5728fb2a231f4aa"),
+    245: (60, 21.658282308833556, 24.058154682874846,
+          "6f5400b095cd4926d91d3dfbd8068f8b7561403e1259fe333a35b0af65d0d401"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("n", sorted(RECORDED))
+def test_same_result_bit_for_bit_as_recorded(n, panel, ur5):
+    """For a fixed seed and round count the search returns exactly the tour, configurations and cost
+    recorded from the earlier implementation, at 50 and 245 holes."""
+    import hashlib
+
+    from robotsp.tsp import solve_tsp
+
+    rounds, cost_ref, start_ref, digest = RECORDED[n]
+    prob = make_problem(subset(panel, n, seed=0) if n < len(panel) else panel, ur5)
+    rows = np.asarray(solve_tsp(prob.task_points(), solver="two_opt", start=0, seed=0).tour[1:], np.int64) - 1
+    res = improve(
+        prob.layers.as_list(), prob.home, prob.cost, rows, points=prob.task_points()[1:],
+        time_limit=None, rounds=rounds, seed=3,
+    )  # fmt: skip
+    assert res.start_cost == start_ref
+    assert res.cost == cost_ref
+    assert hashlib.sha256((str(res.order.tolist()) + str(res.choice.tolist())).encode()).hexdigest() == digest
+    assert res.stats.rounds == rounds
