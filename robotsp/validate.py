@@ -121,3 +121,10 @@ def permutation(value, name: str, n: int, what: str = "node") -> np.ndarray:
     if not seen.all():
         raise InputError(f"{name} is not a permutation: {what} {int(np.flatnonzero(~seen)[0])} is missing")
     return t.astype(np.int64)
+
+
+def index(value, name: str, n: int) -> int:
+    """A whole number in 0 … n-1: one of n things."""
+    if isinstance(value, bool) or not isinstance(value, (Integral, np.integer)) or not 0 <= value < n:
+        raise InputError(f"{name} {value!r} is out of range 0..{n - 1}")
+    return int(value)

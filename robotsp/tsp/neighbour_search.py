@@ -18,7 +18,9 @@ from numba import njit
 from scipy.spatial import cKDTree
 from tqdm.auto import tqdm
 
+from .. import validate
 from ..errors import InputError, SolverError
+from .tour_kernels import queue_push, reverse_range
 
 DEFAULT_K = 10  # candidate neighbours per node; 8 covers a grid's first ring, 10 a little more
 OR_OPT_MAX = 3  # Or-opt moves segments of 1..3 nodes
@@ -28,61 +30,22 @@ _CHUNK = 1 << 16  # queue pops per kernel call, so a progress bar can advance be
 
 
 # ---------------------------------------------------------------- checks and small helpers
-def _check_points(points) -> np.ndarray:
-    """``points`` as a C-contiguous float (n, d) array, after checking it is finite and non-empty."""
-    p = np.asarray(points, dtype=float)
-    if p.ndim == 1:
-        p = p[:, None]
-    if p.ndim != 2 or len(p) < 1 or p.shape[1] < 1:
-        raise InputError(f"points must be a non-empty (n, d) array, got shape {p.shape}")
-    bad = np.flatnonzero(~np.isfinite(p).all(axis=1))
-    if bad.size:
-        raise InputError(f"points: point {bad[0]} has a NaN or infinite coordinate")
-    return np.ascontiguousarray(p)
-
-
-def _check_tour(tour, n: int) -> np.ndarray:
-    """``tour`` as an int array after checking it is a permutation of 0..n-1."""
-    t = np.asarray(tour)
-    if t.shape != (n,) or not np.issubdtype(t.dtype, np.integer):
-        raise InputError(f"tour must be an integer array of length {n} (one entry per point), got {t.shape}")
-    seen = np.zeros(n, dtype=bool)
-    if (t < 0).any() or (t >= n).any():
-        raise InputError(f"tour has a node outside 0..{n - 1}")
-    seen[t] = True
-    if not seen.all():
-        raise InputError(f"tour is not a permutation: node {int(np.flatnonzero(~seen)[0])} is missing")
-    return t.astype(np.int64)
-
-
-def _check_int(name: str, v, lo: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
-        raise InputError(f"{name} must be an integer >= {lo}, got {v!r}")
-    return int(v)
-
-
-def _check_start(start, n: int) -> int:
-    if isinstance(start, bool) or not isinstance(start, (int, np.integer)) or not 0 <= start < n:
-        raise InputError(f"start node {start!r} is out of range 0..{n - 1}")
-    return int(start)
-
-
 def _tolerance(p: np.ndarray) -> float:
     return _TOL * max(1.0, float(np.ptp(p, axis=0).max()) if len(p) > 1 else 1.0)
 
 
 def tour_length(points, tour) -> float:
     """Length of the closed tour over ``points`` (the last node returns to the first)."""
-    p = _check_points(points)
-    t = _check_tour(tour, len(p))
+    p = validate.points(points)
+    t = validate.permutation(tour, "tour", len(p))
     return float(np.linalg.norm(p[t] - p[np.roll(t, -1)], axis=1).sum())
 
 
 def neighbour_lists(points, k: int = DEFAULT_K) -> np.ndarray:
     """The ``k`` nearest other points of each point: (n, min(k, n-1)) ints, nearest first (ties by index)."""
-    p = _check_points(points)
+    p = validate.points(points)
     n = len(p)
-    k = min(_check_int("k (candidate neighbours per node)", k, 1), n - 1)
+    k = min(validate.integer(k, "k (candidate neighbours per node)", low=1), n - 1)
     if k == 0:
         return np.zeros((n, 0), dtype=np.int64)
     _, idx = cKDTree(p).query(p, k=k + 1)
@@ -212,9 +175,9 @@ def nearest_neighbour_tour(
     """The nearest-neighbour tour from ``start``: each step goes to the closest unvisited point (ties: lower
     index), found in the candidate lists or, when they are used up, by a scan of the unvisited points (fewer
     than ``scan_below`` left) or a k-d tree over them."""
-    p = _check_points(points)
-    start = _check_start(start, len(p))
-    scan_below = _check_int("scan_below", scan_below, 0)
+    p = validate.points(points)
+    start = validate.index(start, "start node", len(p))
+    scan_below = validate.integer(scan_below, "scan_below", low=0)
     if len(p) == 1:
         return np.zeros(1, dtype=np.int64)
     return _nearest_neighbour(p, _neighbours_for(p, k, neighbours), start, scan_below)
@@ -234,18 +197,18 @@ def repeated_nearest_neighbour(
 
     ``starts`` defaults to every node when there are at most ``max_starts`` of them, else ``max_starts``
     nodes drawn at random (seeded); ``max_starts=None`` always tries every node."""
-    p = _check_points(points)
+    p = validate.points(points)
     n = len(p)
     if starts is None:
         if max_starts is not None:
-            _check_int("max_starts", max_starts, 1)
+            validate.integer(max_starts, "max_starts", low=1)
         all_nodes = max_starts is None or n <= max_starts
         starts = (
             np.arange(n)
             if all_nodes
             else np.sort(np.random.default_rng(seed).choice(n, size=int(max_starts), replace=False))
         )
-    starts = [_check_start(s, n) for s in np.atleast_1d(np.asarray(starts)).tolist()]
+    starts = [validate.index(s, "start node", n) for s in np.atleast_1d(np.asarray(starts)).tolist()]
     if not starts:
         raise InputError("starts is empty: give at least one start node")
     if n == 1:
@@ -264,15 +227,7 @@ def repeated_nearest_neighbour(
 @njit(cache=True)
 def _reverse(tour, pos, start, length, log, state):
     """Reverse the cyclic position range start..start+length-1, logging it for an undo while logging is on."""
-    n = len(tour)
-    i = start
-    j = (start + length - 1) % n
-    for _ in range(length // 2):
-        a, b = tour[i], tour[j]
-        tour[i], tour[j] = b, a
-        pos[b], pos[a] = i, j
-        i = i + 1 if i + 1 < n else 0
-        j = j - 1 if j > 0 else n - 1
+    reverse_range(tour, pos, start, length)
     if state[2] >= 0 and length > 1:  # state[2]: entries logged, -1 when not logging
         if state[2] < len(log):
             log[state[2], 0], log[state[2], 1] = start, length
@@ -292,14 +247,10 @@ def _reverse_path(tour, pos, u, v, log, state):
         _reverse(tour, pos, (pos[v] + 1) % n, n - length, log, state)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _push(x, queue, inq, state):
     """Append node x to the circular work queue unless it is already there (state[0] head, state[1] count)."""
-    if not inq[x]:
-        n = len(queue)
-        queue[(state[0] + state[1]) % n] = x
-        state[1] += 1
-        inq[x] = True
+    queue_push(queue, inq, state, x)
 
 
 @njit(cache=True)
@@ -496,11 +447,12 @@ def improve_tour(
     ``kicks`` > 0 first runs that many iterated-local-search kicks (a random local double bridge of segments
     of up to ``max_segment`` nodes, kept only if the re-optimised tour is shorter; seeded by ``seed``). The
     result begins with ``tour[0]``."""
-    p = _check_points(points)
+    p = validate.points(points)
     n = len(p)
-    t = _check_tour(tour, n)
-    kicks, max_segment = _check_int("kicks", kicks, 0), _check_int("max_segment", max_segment, 1)
-    seed = _check_int("seed", seed, 0)
+    t = validate.permutation(tour, "tour", n)
+    kicks = validate.integer(kicks, "kicks", low=0)
+    max_segment = validate.integer(max_segment, "max_segment", low=1)
+    seed = validate.integer(seed, "seed", low=0)
     if n <= 3:
         return t.copy()
     nbr = _neighbours_for(p, k, neighbours)
@@ -560,9 +512,9 @@ def solve_tour(
 ) -> np.ndarray:
     """A short closed tour from ``start``: the nearest-neighbour tour, then ``improve_tour`` (``kicks``
     defaults to one per point). Memory and time grow about linearly with the number of points."""
-    p = _check_points(points)
+    p = validate.points(points)
     n = len(p)
-    start = _check_start(start, n)
+    start = validate.index(start, "start node", n)
     if n <= 3:
         return np.roll(np.arange(n, dtype=np.int64), -start)
     nbr = neighbour_lists(p, k)
