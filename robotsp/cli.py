@@ -208,16 +208,43 @@ def cmd_tsp(args) -> int:
     return EXIT_COMPLETE
 
 
-def _method_options(args) -> dict:
-    """The method options the user gave (None = not given, so the method's own default applies)."""
-    options = {"seed": args.seed}
-    if args.tsp is not None:
-        options["tsp"] = args.tsp
-    if args.time_limit is not None:
-        options["time_limit"] = args.time_limit
-    if args.rounds is not None:
-        options["rounds"] = args.rounds
-    return options
+def _method_options(args, method) -> dict:
+    """The options of ``method`` the user gave (None = not given, so the method's own default applies)."""
+    from .methods import option_names
+
+    return {k: getattr(args, k) for k in option_names(method) if getattr(args, k, None) is not None}
+
+
+def _auto(text: str):
+    """An option value of no declared type: an int, else a float, else the text."""
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def _add_method_flags(s) -> None:
+    """A flag for every keyword-only option a registered method declares and no flag above covers."""
+    import inspect
+
+    from .methods import METHODS
+
+    taken = {a.dest for a in s._actions}
+    for m in METHODS.values():
+        for p in inspect.signature(m.solve).parameters.values():
+            if p.kind is not inspect.Parameter.KEYWORD_ONLY or p.name in taken:
+                continue
+            taken.add(p.name)
+            flag, d = "--" + p.name.replace("_", "-"), p.default
+            users = [x.name for x in METHODS.values() if p.name in inspect.signature(x.solve).parameters]
+            what = f"option {p.name} of {', '.join(users)} (default {d!r})"
+            if isinstance(d, bool):
+                s.add_argument(flag, action="store_true", default=None, help=what)
+            else:
+                kind = type(d) if isinstance(d, (int, float, str)) else _auto
+                s.add_argument(flag, type=kind, default=None, help=what)
 
 
 def cmd_solve(args) -> int:
@@ -244,7 +271,7 @@ def cmd_solve(args) -> int:
         step_size=np.radians(args.step_size),
         metric=args.metric,
         skip_unreachable=args.skip_unreachable,
-        **_method_options(args),
+        **_method_options(args, METHODS.get(args.method)),
     )
     if not args.no_plan:
         from .execution import execute
@@ -407,6 +434,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="serve the animated solution in a meshcat viewer on localhost (print its URL; Ctrl-C stops)",
     )
     s.add_argument("--html", metavar="FILE", help="write the animated solution as a self-contained HTML page")
+    _add_method_flags(s)
     s.set_defaults(func=cmd_solve)
 
     t = sub.add_parser("tsp", help="solve the task-space TSP alone (Step 1)")

@@ -23,6 +23,7 @@ class Metric(Protocol):
     joint velocity and acceleration limits and the joint weights (each (d,), validated by the caller)."""
 
     name: str
+    display_name: str
 
     def of_delta(
         self, delta: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray, weights: np.ndarray
@@ -33,6 +34,7 @@ class Euclidean:
     """Weighted Euclidean joint distance sqrt(sum_k w_k^2 dq_k^2)."""
 
     name = "euclidean"
+    display_name = "Euclidean"
 
     def of_delta(self, delta, velocity, acceleration, weights):
         sq = (delta * weights) ** 2
@@ -46,6 +48,7 @@ class MaxJointDiff:
     """Time of the slowest joint at full speed, max_k |dq_k| / v_k (the paper's metric)."""
 
     name = "max_joint_diff"
+    display_name = "max joint diff."
 
     def of_delta(self, delta, velocity, acceleration, weights):
         return np.max(np.abs(delta) / velocity, axis=-1)
@@ -56,6 +59,7 @@ class Linear:
     acceleration limits."""
 
     name = "linear"
+    display_name = "linear"
 
     def of_delta(self, delta, velocity, acceleration, weights):
         return _linear_duration(delta, velocity, acceleration)

@@ -15,7 +15,11 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from .errors import InputError
+from .methods import METHODS
+from .metrics import METRICS
+from .registry import display_names
 from .results import FIGURES_DIR, gap, resolve_dir
+from .tsp import TSP_SOLVERS
 
 STEP_LABELS = ("π", "π/2", "π/3", "π/4", "π/6", "π/12")
 # one colour per variant, shared by our line and the paper's (GLKH is the paper's GTSP solver)
@@ -36,20 +40,10 @@ COLORS = {
     "gtsp_lkh_low": "C8",
     "gtsp_lkh_high": "C9",
 }
+#: display names: the registries' members, and the experiments' solver variants
 NAMES = {
-    "exact": "exact",
-    "two_opt": "2-opt",
-    "rnn": "RNN",
-    "lkh": "LKH",
-    "euclidean": "Euclidean",
-    "max_joint_diff": "max joint diff.",
-    "linear": "linear",
-    "robotsp": "RoboTSP",
-    "robotsp_plus": "RoboTSP+",
-    "tsp_cspace": "TSP in C-space",
-    "gtsp_lkh": "GTSP (LKH)",
+    **display_names(TSP_SOLVERS, METRICS, METHODS),
     "gtsp_glkh": "GTSP (GLKH)",
-    "gtsp_pyvrp": "GTSP (PyVRP)",
     "gtsp_lkh_low": "GTSP (LKH, low effort)",
     "gtsp_lkh_high": "GTSP (LKH, high effort)",
 }

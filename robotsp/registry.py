@@ -10,9 +10,10 @@ from .errors import InputError
 
 
 class Named(Protocol):
-    """Anything registrable: it carries its own name."""
+    """Anything registrable: it carries its own name and the name figures and tables show."""
 
     name: str
+    display_name: str
 
 
 T = TypeVar("T", bound=Named)
@@ -27,6 +28,8 @@ class Registry(Generic[T]):
         for m in members:
             if m.name in items:
                 raise ValueError(f"{kind} {m.name!r} is listed twice")
+            if not isinstance(getattr(m, "display_name", None), str) or not m.display_name:
+                raise ValueError(f"{kind} {m.name!r} has no display_name")
             items[m.name] = m
         self._items = MappingProxyType(items)
 
@@ -37,6 +40,9 @@ class Registry(Generic[T]):
             raise InputError(
                 f"unknown {self.kind} {name!r}; choose one of: {', '.join(self.names())}"
             ) from None
+
+    def display_name(self, name: str) -> str:
+        return self.get(name).display_name
 
     def names(self) -> list[str]:
         return list(self._items)
@@ -55,3 +61,8 @@ class Registry(Generic[T]):
 
     def __repr__(self) -> str:
         return f"Registry({self.kind!r}, {self.names()})"
+
+
+def display_names(*registries: Registry) -> dict[str, str]:
+    """name -> display name over the members of ``registries`` (a later registry wins a shared name)."""
+    return {m.name: m.display_name for r in registries for m in r.values()}

@@ -1,12 +1,14 @@
-"""The package's seams: each pluggable kind is one Protocol plus one explicit list in its own module, no
-module imports one that imports it back, importing robotsp has no side effects, and the repository speaks
-of the project alone."""
+"""The package's seams: each pluggable kind is one Protocol plus one explicit list in its own module whose
+members carry their display names, no module imports one that imports it back, importing robotsp has no
+side effects and loads only what is used, the CLI forwards every method option, and every registered robot
+loads with an IK that its forward kinematics confirms."""
 
 import ast
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import robotsp
@@ -136,3 +138,82 @@ def test_solve_refuses_an_option_the_method_does_not_take(panel):
     """An option a method does not take is refused by name instead of being ignored."""
     with pytest.raises(robotsp.InputError, match="gtsp_pyvrp does not take option.*tsp"):
         robotsp.solve(panel.first(3), method="gtsp_pyvrp", tsp="exact")
+
+
+@pytest.mark.parametrize("attr", list(REGISTRIES))
+def test_every_member_carries_its_display_name(attr):
+    """Each registry member has a non-empty display name, and the plots show exactly that name."""
+    from robotsp.plots import NAMES
+
+    registry = REGISTRIES[attr][0]
+    for m in registry.values():
+        assert isinstance(m.display_name, str) and m.display_name
+    if attr in ("METHODS", "METRICS"):
+        assert all(NAMES[m.name] == m.display_name for m in registry.values())
+    with pytest.raises(ValueError, match="display_name"):
+        Registry("thing", [type("Bare", (), {"name": "bare"})()])
+
+
+def test_cli_forwards_every_declared_method_option():
+    """Every keyword-only option of every registered method has a solve flag, and a value given on the
+    command line reaches the method unchanged; options the user did not give are not forwarded."""
+    import inspect
+
+    from robotsp.cli import _method_options, build_parser
+
+    values = {bool: True, int: 7, float: 0.5, str: "low", type(None): "3"}
+    for m in METHODS.values():
+        for p in inspect.signature(m.solve).parameters.values():
+            if p.kind is not inspect.Parameter.KEYWORD_ONLY:
+                continue
+            v = values[type(p.default)]
+            flag = "--" + p.name.replace("_", "-")
+            argv = ["solve", "--method", m.name] + ([flag] if v is True else [flag, str(v)])
+            got = _method_options(build_parser().parse_args(argv), m)
+            assert got[p.name] == (3 if isinstance(p.default, type(None)) else v), (m.name, p.name)
+        plain = _method_options(build_parser().parse_args(["solve", "--method", m.name]), m)
+        assert set(plain) <= {"seed"}
+
+
+def test_import_loads_only_what_is_used():
+    """``import robotsp`` imports none of its modules beyond the version; a public name imports its own
+    module on first use, and every name in ``__all__`` resolves."""
+    code = (
+        "import sys, robotsp; early = sorted(m for m in sys.modules if m.startswith('robotsp.')); "
+        "robotsp.Tasks; print(early, 'robotsp.tasks' in sys.modules, 'numba' in sys.modules, "
+        "all(getattr(robotsp, n) is not None for n in robotsp.__all__))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "['robotsp._version'] True False True"
+
+
+def _flange_in_base(robot, q):
+    import pinocchio as pin
+
+    data = robot.model.createData()
+    pin.framesForwardKinematics(robot.model, data, np.asarray(q, float))
+    base = data.oMf[robot.base_frame].homogeneous
+    return np.linalg.inv(base) @ data.oMf[robot.model.getFrameId(robot.flange_name)].homogeneous
+
+
+@pytest.mark.parametrize("name", ROBOTS.names())
+def test_every_registered_robot_loads_and_its_ik_is_confirmed_by_fk(name):
+    """Each ROBOTS entry loads; for random configurations within its limits (a 7-DoF arm's locked joint on
+    its grid), the analytic IK of the flange pose finds solutions, and each solution's forward kinematics
+    (Pinocchio) reproduces that pose to 1e-6."""
+    from robotsp.robot import load_robot
+
+    robot = load_robot(name)
+    ik = robot.ik(np.pi / 4)
+    rng = np.random.default_rng(0)
+    Q = rng.uniform(robot.lower, robot.upper, (20, robot.dof))
+    k = robot.description.locked_joint
+    if k is not None:
+        Q[:, k] = rng.choice(np.asarray(ik.locked_values), len(Q))
+    for q in Q:
+        T = _flange_in_base(robot, q)
+        sols = ik.solve(T)[0]
+        sols = sols[np.isfinite(sols).all(axis=1)]
+        assert len(sols) >= 1
+        for s in sols:
+            assert np.abs(_flange_in_base(robot, s) - T).max() < 1e-6

@@ -58,6 +58,7 @@ class GTSPSolver(Protocol):
     ("low" / "medium" / "high" or an int, solver-specific), reproducible for a given ``seed``."""
 
     name: str
+    display_name: str
 
     def solve(
         self, instance: GTSPInstance, *, time_limit: float, seed: int, effort, progress: bool

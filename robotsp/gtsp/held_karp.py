@@ -20,6 +20,7 @@ class HeldKarp:
     """Optimal tour by Held–Karp, vectorised over configurations: O(2^n N^2) time, O(2^n N) memory."""
 
     name = "exact"
+    display_name = "Held-Karp"
 
     def solve(self, instance: GTSPInstance, *, time_limit, seed, effort, progress) -> GTSPAnswer:
         from tqdm.auto import tqdm

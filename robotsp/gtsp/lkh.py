@@ -78,6 +78,7 @@ class LKH:
     """LKH-3 via elkai on the Noon–Bean ATSP with integer costs, killed at the wall-clock limit."""
 
     name = "lkh"
+    display_name = "LKH"
 
     def solve(self, instance: GTSPInstance, *, time_limit, seed, effort, progress) -> GTSPAnswer:
         from tqdm.auto import tqdm

@@ -21,6 +21,7 @@ class PyVRP:
     """PyVRP's iterated local search on the GTSP: mutually exclusive required client groups, one vehicle."""
 
     name = "pyvrp"
+    display_name = "PyVRP"
 
     def solve(self, instance: GTSPInstance, *, time_limit, seed, effort, progress) -> GTSPAnswer:
         from pyvrp import Client, ClientGroup, Depot, Location, ProblemData, VehicleType, solve

@@ -21,9 +21,9 @@ METHODS: Registry[Method] = Registry("method", [
     RoboTSP(),
     RoboTSPPlus(),
     TspCSpace(),
-    GTSPMethod("gtsp_lkh", "lkh"),
-    GTSPMethod("gtsp_pyvrp", "pyvrp"),
-    GTSPMethod("exact", "exact"),
+    GTSPMethod("gtsp_lkh", "lkh", "GTSP (LKH)"),
+    GTSPMethod("gtsp_pyvrp", "pyvrp", "GTSP (PyVRP)"),
+    GTSPMethod("exact", "exact", "exact"),
 ])  # fmt: skip
 
 __all__ = ["METHODS", "Method", "option_names", "solve"]

@@ -14,6 +14,7 @@ class Method(Protocol):
     (each with a default); it returns a Solution, one without a sequence if it stopped with no answer."""
 
     name: str
+    display_name: str
 
     def solve(self, problem: Problem, **options) -> Solution: ...
 

@@ -11,9 +11,9 @@ from ..solution import Solution
 class GTSPMethod:
     """The RTSP solved as a GTSP by the GTSP solver ``solver`` (see ``robotsp.gtsp.GTSP_SOLVERS``)."""
 
-    def __init__(self, name: str, solver: str):
+    def __init__(self, name: str, solver: str, display_name: str):
         GTSP_SOLVERS.get(solver)
-        self.name, self.solver = name, solver
+        self.name, self.solver, self.display_name = name, solver, display_name
 
     def solve(
         self,

@@ -36,6 +36,7 @@ class RoboTSP:
     """RoboTSP: a task-space TSP (Step 1), then the exact best configuration per target (Step 2)."""
 
     name = "robotsp"
+    display_name = "RoboTSP"
 
     def solve(
         self, problem: Problem, *, tsp: str = "two_opt", seed: int = 0, time_limit: float | None = None

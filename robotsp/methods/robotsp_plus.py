@@ -19,6 +19,7 @@ class RoboTSPPlus:
     while the CPU budget (``time_limit`` s, Steps 1–2 included) or ``rounds`` last."""
 
     name = "robotsp_plus"
+    display_name = "RoboTSP+"
 
     def solve(
         self,

@@ -38,6 +38,7 @@ class TspCSpace:
     and home under the configuration-space metric."""
 
     name = "tsp_cspace"
+    display_name = "TSP in C-space"
 
     def solve(
         self, problem: Problem, *, tsp: str = "two_opt", seed: int = 0, time_limit: float | None = None

@@ -70,6 +70,7 @@ class TSPSolver(Protocol):
     it honours one (None: its own stopping rule), reproducible for a given ``seed``."""
 
     name: str
+    display_name: str
 
     def solve(self, instance: TSPInstance, *, time_limit: float | None, seed: int) -> TourAnswer: ...
 

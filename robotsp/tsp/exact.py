@@ -200,6 +200,7 @@ class Exact:
     """Proven-optimal tours (SCIP with lazy subtour elimination), warm-started from LKH."""
 
     name = "exact"
+    display_name = "exact"
 
     def solve(self, instance: TSPInstance, *, time_limit, seed) -> TourAnswer:
         if instance.n > EXACT_MAX:

@@ -108,6 +108,7 @@ class LKH:
     """LKH-3: one run of 20 trials on the matrix (seeded); from coordinates above the dense threshold."""
 
     name = "lkh"
+    display_name = "LKH"
 
     def solve(self, instance: TSPInstance, *, time_limit, seed) -> TourAnswer:
         if instance.dense:

@@ -89,6 +89,7 @@ class TwoOpt:
     dense best-improvement search."""
 
     name = "two_opt"
+    display_name = "2-opt"
 
     def solve(self, instance: TSPInstance, *, time_limit, seed) -> TourAnswer:
         if instance.points is None:
@@ -107,6 +108,7 @@ class RepeatedNearestNeighbour:
     with the seed, on many points), keep the shortest."""
 
     name = "rnn"
+    display_name = "RNN"
 
     def solve(self, instance: TSPInstance, *, time_limit, seed) -> TourAnswer:
         if instance.points is None:
