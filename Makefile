@@ -64,11 +64,18 @@ lock:
 	  $(if $(UPGRADE),--upgrade) -q -o $(LOCK)
 	$(PY) tools/lock_versions.py $(LOCK) environment.md
 
-# lint and format first; pytest exits 5 when it collects no test: that is a failure of the suite, reported as such
-test: $(STAMP)
+# lint, format and types first; then the tests on every core (pytest-xdist; worksteal keeps both cores busy to
+# the end). pytest exits 5 when it collects no test: that is a failure of the suite, reported as such
+test: $(STAMP) typecheck
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
-	$(PY) -m pytest -q; rc=$$?; if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; fi; exit $$rc
+	$(PY) -m pytest -q -n auto --dist worksteal; rc=$$?; \
+	  if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; fi; exit $$rc
+
+# pyright (basic) on the files [tool.pyright] lists in pyproject.toml
+.PHONY: typecheck
+typecheck: $(STAMP)
+	$(VENV)/bin/pyright
 
 bench: $(STAMP)
 	$(PY) -m robotsp.bench
@@ -85,7 +92,7 @@ ifeq ($(QUICK),)
 .PHONY: readme-provenance
 figures: readme-provenance
 readme-provenance: $(NB_OUTPUTS) $(NB_FIGURES)/tour.png
-	$(PY) -m robotsp.provenance readme
+	$(PY) tools/provenance.py readme
 endif
 
 clean:

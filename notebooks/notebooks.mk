@@ -32,14 +32,14 @@ nb_run       = @mkdir -p $(NB_BUILD); start=$$(date +%s); \
 
 figures: $(NB_OUTPUTS) $(NB_FIGURES)/tour.png
 
-# A full run overwrites the committed results: only from a clean tree (robotsp.provenance check-clean), so that
+# A full run overwrites the committed results: only from a clean tree (tools/provenance.py check-clean), so that
 # their sidecars name a real commit; ALLOW_DIRTY=1 overrides, and the sidecars then record a dirty tree.
 ifeq ($(QUICK)$(ALLOW_DIRTY),)
 $(NB_OUTPUTS) $(NB_FIGURES)/tour.png: | nb-clean-tree
 endif
 .PHONY: nb-clean-tree
 nb-clean-tree: $(STAMP)
-	@$(PY) -m robotsp.provenance check-clean
+	@$(PY) tools/provenance.py check-clean
 
 $(NB_BUILD)/00_demo.ipynb: $(NB_DIR)/00_demo.ipynb $(wildcard $(NB_PARAMS)/00_demo.yaml) $(NB_DEPS)
 	$(call nb_run,00_demo,-p viewer False -p html_path $(NB_BUILD)/demo.html)

@@ -4,13 +4,13 @@ parameters, Python and the key packages' versions, the machine, the date and the
 Every results table gets a JSON sidecar with this record and every figure the commit in its metadata, so
 that a committed figure names the code, environment and machine behind it. A notebook hands over its
 parameters and start time with ``provenance.start("<notebook>", globals())`` right after its parameters
-(papermill's injected values included). ``python -m robotsp.provenance`` prints the record, checks the
-tree is clean for ``make figures`` and writes the README's provenance block from the sidecars."""
+(papermill's injected values included); the run is held in a context variable, not a module global.
+``tools/provenance.py`` prints the record, checks the tree is clean for ``make figures`` and writes the
+README's provenance block from the sidecars."""
 
 from __future__ import annotations
 
-import argparse
-import ast
+import contextvars
 import hashlib
 import importlib.metadata
 import json
@@ -19,9 +19,8 @@ import os
 import platform
 import re
 import subprocess
-import sys
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import MISSING, dataclass, field, fields
 from datetime import UTC, datetime
 from numbers import Integral, Real
@@ -42,13 +41,9 @@ __all__ = [
     "current",
     "figure_metadata",
     "git_state",
-    "main",
     "read_sidecar",
-    "readme_block",
-    "results_block",
     "sidecar_path",
     "start",
-    "update_readme",
     "write_sidecar",
 ]
 
@@ -76,7 +71,7 @@ END = "<!-- provenance:end -->"
 SCHEMA = 1
 _HEX40 = re.compile(r"[0-9a-f]{40}")
 _HEX64 = re.compile(r"[0-9a-f]{64}")
-_BLOCK = re.compile(re.escape(BEGIN) + r"\n.*?" + re.escape(END), re.DOTALL)
+BLOCK = re.compile(re.escape(BEGIN) + r"\n.*?" + re.escape(END), re.DOTALL)
 
 
 # ---------------------------------------------------------------------------------------------- git
@@ -157,7 +152,7 @@ def _same_outside_block(root: Path) -> bool:
         current = (root / "README.md").read_text()
     except OSError:
         return False
-    return committed is not None and _BLOCK.sub(BEGIN, committed) == _BLOCK.sub(BEGIN, current)
+    return committed is not None and BLOCK.sub(BEGIN, committed) == BLOCK.sub(BEGIN, current)
 
 
 # ---------------------------------------------------------------------------------------------- notebook runs
@@ -176,14 +171,14 @@ class Run:
         return round(time.monotonic() - self.clock, 3)
 
 
-_RUN: Run | None = None
+#: the run started last in this context (a notebook's kernel), read by ``collect``
+RUN: contextvars.ContextVar[Run | None] = contextvars.ContextVar("robotsp_provenance_run", default=None)
 
 
 def start(notebook: str | Path, namespace: Mapping[str, Any]) -> Run:
     """Begin a run of ``notebook`` (a name in notebooks/ or a path): the names assigned in its cell tagged
     ``parameters``, valued from ``namespace`` (the notebook's ``globals()`` after papermill's injection), and
     the start time. Results and figures saved afterwards in this process carry them."""
-    global _RUN
     path = Path(notebook)
     if path.suffix != ".ipynb":
         path = paths.project_path("notebooks") / f"{notebook}.ipynb"
@@ -194,36 +189,31 @@ def start(notebook: str | Path, namespace: Mapping[str, Any]) -> Run:
     if missing:
         raise InputError(f"{path.name}: parameter {missing[0]!r} is not defined in the namespace")
     parameters = {name: _jsonable(namespace[name]) for name in names}
-    _RUN = Run(path.stem, MappingProxyType(parameters), _now(), time.monotonic())
-    return _RUN
+    run = Run(path.stem, MappingProxyType(parameters), _now(), time.monotonic())
+    RUN.set(run)
+    return run
 
 
 def current() -> Run | None:
-    """The run started last in this process, if any."""
-    return _RUN
+    """The run started last in this context, if any."""
+    return RUN.get()
 
 
 def _parameter_names(path: Path) -> list[str]:
-    """The variables assigned at the top level of the notebook's cell tagged ``parameters``."""
+    """The names of the notebook's parameters (its cell tagged ``parameters``), as papermill reads them."""
     nb = _read_json(path, f"notebook {path} does not exist", f"notebook {path}")
     cells = [c for c in nb.get("cells", []) if "parameters" in c.get("metadata", {}).get("tags", [])]
     if len(cells) != 1:
         raise InputError(f"notebook {path.name} has {len(cells)} cells tagged 'parameters', expected 1")
-    source = cells[0].get("source", "")
     try:
-        tree = ast.parse(source if isinstance(source, str) else "".join(source))
-    except SyntaxError as e:
-        raise InputError(f"notebook {path.name}: its parameters cell is not valid Python: {e}") from None
-    names: list[str] = []
-    for node in tree.body:
-        if isinstance(node, ast.Assign):
-            targets = node.targets
-        elif isinstance(node, ast.AnnAssign):
-            targets = [node.target]
-        else:
-            continue
-        names += [t.id for t in targets if isinstance(t, ast.Name) and t.id not in names]
-    return names
+        import nbformat
+        from papermill.translators import PythonTranslator
+    except ImportError:
+        raise InputError("papermill is needed to read a notebook's parameters") from None
+    source = cells[0].get("source", "")
+    cell = nbformat.from_dict({**cells[0], "source": source if isinstance(source, str) else "".join(source)})
+    names = [p.name for p in PythonTranslator.inspect(cell)]
+    return list(dict.fromkeys(names))
 
 
 def _jsonable(value):
@@ -282,49 +272,64 @@ class Provenance:
     sha256: str | None = None
 
     def __post_init__(self):
-        def bad(name, what):
-            raise InputError(f"provenance: {name} must be {what}, got {getattr(self, name)!r}")
+        self._check_git()
+        self._check_text()
+        self._check_times()
+        self._check_maps()
+        object.__setattr__(self, "parameters", MappingProxyType(_plain(self.parameters)))
+        object.__setattr__(self, "packages", MappingProxyType(dict(self.packages)))
 
+    def _bad(self, name: str, what: str):
+        raise InputError(f"provenance: {name} must be {what}, got {getattr(self, name)!r}")
+
+    def _check_git(self) -> None:
+        """commit: 40 hex digits or None; dirty: known exactly when the commit is."""
         if self.commit is not None and not (isinstance(self.commit, str) and _HEX40.fullmatch(self.commit)):
-            bad("commit", "None or 40 lower-case hex digits")
+            self._bad("commit", "None or 40 lower-case hex digits")
         if (self.dirty is None) != (self.commit is None) or not isinstance(self.dirty, (bool, type(None))):
-            bad("dirty", "a bool with a commit, None without one")
+            self._bad("dirty", "a bool with a commit, None without one")
+
+    def _check_text(self) -> None:
+        """Non-empty strings; the file's SHA-256 given exactly with the file."""
         for name in ("python", "platform", "cpu", "date"):
             if not isinstance(getattr(self, name), str) or not getattr(self, name):
-                bad(name, "a non-empty string")
+                self._bad(name, "a non-empty string")
         for name in ("notebook", "started", "file"):
-            if getattr(self, name) is not None and not (
-                isinstance(getattr(self, name), str) and getattr(self, name)
-            ):
-                bad(name, "None or a non-empty string")
+            value = getattr(self, name)
+            if value is not None and not (isinstance(value, str) and value):
+                self._bad(name, "None or a non-empty string")
+        if self.sha256 is not None and not (isinstance(self.sha256, str) and _HEX64.fullmatch(self.sha256)):
+            self._bad("sha256", "None or 64 lower-case hex digits")
+        if (self.sha256 is None) != (self.file is None):
+            self._bad("sha256", "given exactly when file is")
+
+    def _check_times(self) -> None:
+        """ISO dates, a positive core count, a wall time given exactly with the run's start."""
         for name in ("date", "started"):
             if getattr(self, name) is not None and _parse_date(getattr(self, name)) is None:
-                bad(name, "an ISO 8601 date and time")
+                self._bad(name, "an ISO 8601 date and time")
         if isinstance(self.cores, bool) or not isinstance(self.cores, Integral) or self.cores < 1:
-            bad("cores", "a positive integer")
+            self._bad("cores", "a positive integer")
         w = self.wall_time
         if w is not None and (
             isinstance(w, bool) or not isinstance(w, Real) or not math.isfinite(w) or w < 0
         ):
-            bad("wall_time", "None or a non-negative number of seconds")
+            self._bad("wall_time", "None or a non-negative number of seconds")
         if (w is None) != (self.started is None):
-            bad("wall_time", "given exactly when started is")
-        if self.sha256 is not None and not (isinstance(self.sha256, str) and _HEX64.fullmatch(self.sha256)):
-            bad("sha256", "None or 64 lower-case hex digits")
-        if (self.sha256 is None) != (self.file is None):
-            bad("sha256", "given exactly when file is")
+            self._bad("wall_time", "given exactly when started is")
+
+    def _check_maps(self) -> None:
+        """Package versions as strings; parameters with string keys and JSON values."""
         if not isinstance(self.packages, Mapping) or not all(
             isinstance(k, str) and isinstance(v, str) for k, v in self.packages.items()
         ):
-            bad("packages", "a mapping of distribution names to version strings")
+            self._bad("packages", "a mapping of distribution names to version strings")
         if not isinstance(self.parameters, Mapping) or not all(isinstance(k, str) for k in self.parameters):
-            bad("parameters", "a mapping with string keys")
+            self._bad("parameters", "a mapping with string keys")
         try:
             json.dumps(_plain(self.parameters), allow_nan=False)
         except (TypeError, ValueError):
-            bad("parameters", "JSON-serialisable")
-        object.__setattr__(self, "parameters", MappingProxyType(_plain(self.parameters)))
-        object.__setattr__(self, "packages", MappingProxyType(dict(self.packages)))
+            self._bad("parameters", "JSON-serialisable")
 
     @property
     def machine(self) -> str:
@@ -456,132 +461,3 @@ def figure_metadata(fmt: str) -> dict[str, str | None]:
             "CreationDate": None,
         }
     return {}
-
-
-# ---------------------------------------------------------------------------------------------- README block
-
-
-def _readme() -> Path:
-    return paths.project_path("README.md")
-
-
-def _results() -> Path:
-    return paths.project_path("data/results")
-
-
-def results_block(results_dir: Path | str | None = None) -> str:
-    """The README's provenance block for the result tables in ``results_dir``: one row per CSV (from its
-    sidecar, or marked as having none), then the machines and package versions behind them."""
-    results_dir = Path(_results() if results_dir is None else results_dir)
-    rows, machines, packages = [], {}, {}
-    for csv in sorted(results_dir.glob("*.csv")):
-        side = sidecar_path(csv)
-        if not side.is_file():
-            rows.append(f"| `{csv.name}` | — | no record (made before provenance was recorded) | | | |")
-            continue
-        p = read_sidecar(side)
-        commit = f"`{p.commit[:12]}`" if p.commit else "no git commit"
-        tree = "—" if p.dirty is None else "dirty" if p.dirty else "clean"
-        made = p.date.replace("T", " ").removesuffix("Z")[:16]
-        wall = "—" if p.wall_time is None else f"{p.wall_time:.{1 if p.wall_time < 10 else 0}f} s"
-        rows.append(f"| `{csv.name}` | {p.notebook or '—'} | {commit} | {tree} | {made} | {wall} |")
-        machines.setdefault(p.machine, []).append(csv.stem)
-        packages.setdefault(", ".join(f"{k} {v}" for k, v in p.packages.items()), []).append(csv.stem)
-    lines = [BEGIN]
-    if rows:
-        lines += [
-            "| results | notebook | commit | tree | made (UTC) | wall time |",
-            "|---|---|---|---|---|---|",
-            *rows,
-        ]
-    else:
-        lines.append("No result tables yet.")
-    lines.append("")
-    for label, groups in (("Machine", machines), ("Packages", packages)):
-        for text, names in groups.items():
-            which = f" ({', '.join(names)})" if len(groups) > 1 else ""
-            lines.append(f"- {label}{which}: {text}")
-    if machines:
-        lines.append("")
-    return "\n".join([*lines, END])
-
-
-def readme_block(readme: Path | str | None = None) -> str:
-    """The provenance block now in the README; InputError when its markers are missing."""
-    readme = _readme() if readme is None else readme
-    text = Path(readme).read_text()
-    match = _BLOCK.search(text)
-    if match is None:
-        raise InputError(f"{Path(readme).name}: no provenance block between {BEGIN!r} and {END!r}")
-    return match.group(0)
-
-
-def update_readme(readme: Path | str | None = None, results_dir: Path | str | None = None) -> bool:
-    """Rewrite the README's provenance block from the sidecars; True when it changed."""
-    readme = Path(_readme() if readme is None else readme)
-    old = readme_block(readme)
-    new = results_block(results_dir)
-    if new == old:
-        return False
-    readme.write_text(readme.read_text().replace(old, new))
-    return True
-
-
-# ---------------------------------------------------------------------------------------------- CLI
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        prog="python -m robotsp.provenance", description=__doc__.split("\n\n")[0]
-    )
-    sub = parser.add_subparsers(dest="command", required=True)
-    sub.add_parser("show", help="print the record a result saved now would carry, as JSON")
-    clean = sub.add_parser(
-        "check-clean", help="exit 1 if the tree differs from its commit (for make figures)"
-    )
-    clean.add_argument("--root", type=Path, default=None)
-    readme = sub.add_parser("readme", help="write the README's provenance block from the result sidecars")
-    readme.add_argument("--readme", type=Path, default=None)
-    readme.add_argument("--results", type=Path, default=None)
-    readme.add_argument("--check", action="store_true", help="only check: exit 1 if the block is out of date")
-    args = parser.parse_args(argv)
-    try:
-        if args.command == "show":
-            print(json.dumps(collect().to_dict(), indent=2, ensure_ascii=False))
-        elif args.command == "check-clean":
-            return _check_clean(args.root)
-        elif args.check:
-            if readme_block(args.readme) != results_block(args.results):
-                print(
-                    f"{(args.readme or _readme()).name}: the provenance block is out of date; run "
-                    "`python -m robotsp.provenance readme`",
-                    file=sys.stderr,
-                )
-                return 1
-        elif update_readme(args.readme, args.results):
-            print(f"{(args.readme or _readme()).name}: provenance block updated")
-    except InputError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    return 0
-
-
-def _check_clean(root: Path | None) -> int:
-    root = paths.project_root() if root is None else root
-    git = git_state(root)
-    if git.commit is None:
-        print(f"{root}: not a git checkout; the results will record no commit", file=sys.stderr)
-        return 0
-    if not git.changed:
-        return 0
-    shown = ", ".join(git.changed[:5]) + (f" and {len(git.changed) - 5} more" if len(git.changed) > 5 else "")
-    print(
-        f"refusing to overwrite the committed results: the tree differs from commit {git.commit[:12]} "
-        f"({shown}); commit first, or run with ALLOW_DIRTY=1 to record a dirty tree",
-        file=sys.stderr,
-    )
-    return 1
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -16,7 +16,7 @@ class Named(Protocol):
     display_name: str
 
 
-T = TypeVar("T", bound=Named)
+T = TypeVar("T", bound=Named, covariant=True)
 
 
 class Registry(Generic[T]):

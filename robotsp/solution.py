@@ -93,7 +93,7 @@ class Solution:
             raise InputError("a solution has both order and configurations, or neither")
         if self.order is None and self.legs is not None:
             raise InputError("a solution without a sequence has no legs")
-        if self.legs is not None and len(self.legs) != len(self.order) + 1:
+        if self.legs is not None and self.order is not None and len(self.legs) != len(self.order) + 1:
             raise InputError(
                 f"a solution of {len(self.order)} targets has {len(self.order) + 1} legs, "
                 f"got {len(self.legs)}"
@@ -131,7 +131,7 @@ class Solution:
         """Total duration of the motion home → targets → home; None unless every leg was planned."""
         if not self.complete:
             return None
-        return float(sum(leg.trajectory.duration for leg in self.legs))
+        return float(sum(t.duration for t in self._trajectories()))
 
     @property
     def cpu_time(self) -> float:
@@ -147,7 +147,7 @@ class Solution:
 
     def stops(self) -> list[Stop]:
         """home, the visited task-file indices in order, home."""
-        return ["home", *(int(i) for i in self.order), "home"]
+        return ["home", *(int(i) for i in (() if self.order is None else self.order)), "home"]
 
     def leg_labels(self) -> list[tuple[Stop, Stop]]:
         """(from, to) of each leg: task file indices, or "home"."""
@@ -160,25 +160,29 @@ class Solution:
         if not self.complete:
             raise IncompleteError("the solution has no complete trajectory (Step 3 not run, or a leg failed)")
         ts, qs, seg, t0 = [], [], [], 0.0
-        for k, leg in enumerate(self.legs):
-            t, q = leg.trajectory.sample(dt)
+        for k, traj in enumerate(self._trajectories()):
+            t, q = traj.sample(dt)
             if k and len(t) > 1:  # the first sample of a leg repeats the last of the previous one
                 t, q = t[1:], q[1:]
             ts.append(t + t0)
             qs.append(q)
             seg.append(np.full(len(t), k))
-            t0 += leg.trajectory.duration
+            t0 += traj.duration
         return np.concatenate(ts), np.vstack(qs), np.concatenate(seg)
+
+    def _trajectories(self) -> list[Trajectory]:
+        """Each leg's trajectory, in order (all of them in a complete solution)."""
+        return [leg.trajectory for leg in self.legs or () if leg.trajectory is not None]
 
     def to_dict(self) -> dict:
         solved = self.solved
         d = {
             "method": self.method,
-            **_jsonable(self.robot),
+            **{str(k): _jsonable(v) for k, v in self.robot.items()},
             "status": self.status.value,
             "solved": solved,
             "complete": self.complete,
-            "order": [int(i) for i in self.order] if solved else None,
+            "order": [int(i) for i in self.order] if solved and self.order is not None else None,
             "configurations": np.asarray(self.configurations).tolist() if solved else None,
             "home": np.asarray(self.home).tolist(),
             "cspace_cost": float(self.cspace_cost) if np.isfinite(self.cspace_cost) else None,

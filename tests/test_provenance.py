@@ -1,8 +1,10 @@
 """Provenance: the git state (checked against git itself in throw-away repositories), the record's contents
 (against independent sources: git, sys, numpy, os), the sidecars of saved results, the commit in saved
-figures, a notebook run handing over its injected parameters, the README block and the make guard."""
+figures, a notebook run handing over its injected parameters, and the command line of tools/provenance.py:
+the README block and the make guard."""
 
 import hashlib
+import importlib.util
 import json
 import math
 import os
@@ -25,6 +27,9 @@ from robotsp.paths import project_root
 
 REPO_ROOT = project_root(Path(__file__).parent)
 RESULTS_DIR = REPO_ROOT / "data" / "results"
+_SPEC = importlib.util.spec_from_file_location("provenance_tool", REPO_ROOT / "tools" / "provenance.py")
+tool = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(tool)
 
 needs_git = pytest.mark.skipif(shutil.which("git") is None, reason="git is not installed")
 
@@ -46,9 +51,11 @@ def _in_checkout() -> bool:
 
 
 @pytest.fixture(autouse=True)
-def _no_run(monkeypatch):
-    """Each test starts outside any notebook run."""
-    monkeypatch.setattr(provenance, "_RUN", None)
+def _no_run():
+    """Each test starts outside any notebook run (and leaves none behind)."""
+    token = provenance.RUN.set(None)
+    yield
+    provenance.RUN.reset(token)
 
 
 @pytest.fixture
@@ -115,11 +122,11 @@ def test_git_state_outside_a_checkout(tmp_path, repo):
 def test_check_clean_exit_codes(repo, tmp_path, capsys):
     """`check-clean` (the make guard) exits 0 on a clean tree and outside git, 1 naming the file when
     dirty."""
-    assert provenance.main(["check-clean", "--root", str(repo)]) == 0
+    assert tool.main(["check-clean", "--root", str(repo)]) == 0
     (repo / "robotsp/x.py").write_text("x = 3\n")
-    assert provenance.main(["check-clean", "--root", str(repo)]) == 1
+    assert tool.main(["check-clean", "--root", str(repo)]) == 1
     assert "robotsp/x.py" in capsys.readouterr().err
-    assert provenance.main(["check-clean", "--root", str(tmp_path)]) == 0
+    assert tool.main(["check-clean", "--root", str(tmp_path)]) == 0
 
 
 # ---------------------------------------------------------------------------------------------- the record
@@ -349,15 +356,13 @@ def test_results_block_lists_every_table_with_its_record(tmp_path):
         dirty=True,
     )
     (tmp_path / "b.csv").write_text("n\n")
-    block = provenance.results_block(tmp_path)
+    block = tool.results_block(tmp_path)
     assert block.startswith(provenance.BEGIN) and block.endswith(provenance.END)
     assert "| `a.csv` | 01_x | `1234567890ab` | dirty | 2026-01-01 00:07 | 452 s |" in block
     assert "| `b.csv` | — | no record" in block
     assert sum(line.startswith("- Machine: ") for line in block.splitlines()) == 1
     _sidecar(tmp_path, "c", cpu="Other CPU")
-    machines = [
-        line for line in provenance.results_block(tmp_path).splitlines() if line.startswith("- Machine")
-    ]
+    machines = [line for line in tool.results_block(tmp_path).splitlines() if line.startswith("- Machine")]
     assert len(machines) == 2 and any("(c)" in m and "Other CPU" in m for m in machines)
 
 
@@ -368,19 +373,19 @@ def test_update_readme_rewrites_only_the_block(tmp_path):
     _sidecar(tmp_path, "a")
     readme = tmp_path / "README.md"
     readme.write_text(f"intro\n{provenance.BEGIN}\nstale\n{provenance.END}\noutro\n")
-    assert provenance.update_readme(readme, tmp_path) is True
-    assert provenance.update_readme(readme, tmp_path) is False
+    assert tool.update_readme(readme, tmp_path) is True
+    assert tool.update_readme(readme, tmp_path) is False
     text = readme.read_text()
     assert text.startswith("intro\n") and text.endswith("\noutro\n") and "stale" not in text
-    assert provenance.readme_block(readme) == provenance.results_block(tmp_path)
+    assert tool.readme_block(readme) == tool.results_block(tmp_path)
     readme.write_text("no block")
     with pytest.raises(InputError, match="no provenance block"):
-        provenance.readme_block(readme)
+        tool.readme_block(readme)
 
 
 def test_readme_block_agrees_with_the_committed_sidecars():
     """The README's provenance block is what the sidecars in data/results/ say (make figures rewrites it)."""
-    assert provenance.readme_block() == provenance.results_block(RESULTS_DIR)
+    assert tool.readme_block() == tool.results_block(RESULTS_DIR)
 
 
 def test_committed_sidecars_describe_their_tables():
@@ -411,13 +416,13 @@ def test_make_figures_guards_a_full_run_and_refreshes_the_readme():
         ).stdout.splitlines()
 
     lines = dry()
-    guard = [i for i, ln in enumerate(lines) if "robotsp.provenance check-clean" in ln]
+    guard = [i for i, ln in enumerate(lines) if "tools/provenance.py check-clean" in ln]
     runs = [i for i, ln in enumerate(lines) if "-m papermill" in ln or "robotsp.viz" in ln]
-    readme = [i for i, ln in enumerate(lines) if "robotsp.provenance readme" in ln]
+    readme = [i for i, ln in enumerate(lines) if "tools/provenance.py readme" in ln]
     assert len(guard) == 1 and runs and guard[0] < min(runs)
     assert len(readme) == 1 and readme[0] > max(runs)
     assert not any("check-clean" in ln for ln in dry("ALLOW_DIRTY=1"))
-    assert not any("robotsp.provenance" in ln for ln in dry("QUICK=1"))
+    assert not any("tools/provenance.py" in ln for ln in dry("QUICK=1"))
     targets = ["figures/tour.png"] + [
         f"build/{p.stem}.ipynb" for p in (REPO_ROOT / "notebooks").glob("*.ipynb")
     ]
@@ -425,4 +430,4 @@ def test_make_figures_guards_a_full_run_and_refreshes_the_readme():
         out = subprocess.run(
             ["make", "-n", "-B", target], cwd=REPO_ROOT, capture_output=True, text=True, check=True
         )
-        assert "robotsp.provenance check-clean" in out.stdout, target
+        assert "tools/provenance.py check-clean" in out.stdout, target

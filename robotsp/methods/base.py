@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import inspect
-from typing import Protocol
+from typing import Any, Protocol
 
 from ..problem import Problem
 from ..solution import Solution
@@ -16,7 +16,8 @@ class Method(Protocol):
     name: str
     display_name: str
 
-    def solve(self, problem: Problem, **options) -> Solution: ...
+    # (*args: Any, **options: Any) is how a type checker accepts any set of keyword-only options
+    def solve(self, problem: Problem, *args: Any, **options: Any) -> Solution: ...
 
 
 def option_names(method: Method) -> tuple[str, ...]:

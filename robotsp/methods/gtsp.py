@@ -21,7 +21,7 @@ class GTSPMethod:
         *,
         seed: int = 0,
         time_limit: float = 60.0,
-        effort=None,
+        effort: str | int | None = None,
         progress: bool = False,
     ) -> Solution:
         L = problem.layers

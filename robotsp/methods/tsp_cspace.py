@@ -18,7 +18,7 @@ def manipulability(robot, Q) -> np.ndarray:
     model, data = robot.model, robot.model.createData()
     out = np.empty(len(Q))
     for k, q in enumerate(np.asarray(Q, float)):
-        J = pin.computeFrameJacobian(model, data, q, robot.tool_frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        J = pin.computeFrameJacobian(model, data, q, robot.tool_frame, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)  # pyright: ignore[reportAttributeAccessIssue]
         out[k] = np.sqrt(max(np.linalg.det(J @ J.T), 0.0))
     return out
 
