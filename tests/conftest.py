@@ -1,10 +1,13 @@
-"""Shared fixtures: the Airbus panel, the UR5 with drill in its scene, its π/4 configuration layers, and a
+"""Shared fixtures, built once per test process (each pytest-xdist worker builds its own): the Airbus panel,
+the UR5 with drill in its scene, its π/4 configuration layers, the 50- and 245-hole problems on it, and a
 headless Chromium for the browser tests."""
 
 import numpy as np
 import pytest
 
+from robotsp.experiments import subset
 from robotsp.ik import compute_layers
+from robotsp.problem import make_problem
 from robotsp.robot import load_robot
 from robotsp.scene import default_scene
 from robotsp.tasks import airbus_panel
@@ -23,6 +26,18 @@ def ur5(panel):
 @pytest.fixture(scope="session")
 def layers(panel, ur5):
     return compute_layers(panel, ur5, np.pi / 4)
+
+
+@pytest.fixture(scope="session")
+def problem50(panel, ur5):
+    """The comparison's 50-hole instance (random subset, seed 0) on the UR5 at π/4."""
+    return make_problem(subset(panel, 50, seed=0), ur5)
+
+
+@pytest.fixture(scope="session")
+def problem245(panel, ur5):
+    """Every panel hole on the UR5 at π/4."""
+    return make_problem(panel, ur5)
 
 
 @pytest.fixture(scope="session")

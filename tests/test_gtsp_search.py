@@ -8,7 +8,6 @@ import pytest
 
 from robotsp import make_problem, solve
 from robotsp.errors import InputError
-from robotsp.experiments import subset
 from robotsp.gtsp import solve_gtsp
 from robotsp.gtsp.search import (
     ALL_MOVES,
@@ -53,12 +52,6 @@ def check_valid(res, layers):
     n = len(layers)
     assert sorted(res.order.tolist()) == list(range(n))
     assert all(0 <= c < len(layers[t]) for t, c in zip(res.order, res.choice))
-
-
-@pytest.fixture(scope="module")
-def problem50(panel, ur5):
-    """The comparison's 50-hole instance (random subset, seed 0) on the UR5 at π/4."""
-    return make_problem(subset(panel, 50, seed=0), ur5)
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -216,10 +209,11 @@ def test_tiny_instances(n):
 
 
 def test_robotsp_plus_beats_robotsp_on_the_panel(problem50):
-    """On the comparison's 50-hole instance, robotsp_plus (1 s) is at least 10 % below RoboTSP, below the
-    best GTSP baseline of the committed comparison (PyVRP, 60 s: 11.91), and its Solution is consistent."""
+    """On the comparison's 50-hole instance, robotsp_plus (100 rounds) is at least 10 % below RoboTSP, below
+    the best GTSP baseline of the committed comparison (PyVRP, 60 s: 11.91), and its Solution is
+    consistent."""
     r = solve(None, problem=problem50)
-    p = solve(None, problem=problem50, method="robotsp_plus", time_limit=1.0)
+    p = solve(None, problem=problem50, method="robotsp_plus", time_limit=None, rounds=100)
     assert p.method == "robotsp_plus" and p.solved
     assert p.cspace_cost <= 0.9 * r.cspace_cost and p.cspace_cost < 11.91
     assert sorted(p.order.tolist()) == sorted(r.order.tolist())
@@ -270,7 +264,7 @@ RECORDED = {
 
 
 @pytest.mark.parametrize("n", sorted(RECORDED))
-def test_same_result_bit_for_bit_as_recorded(n, panel, ur5):
+def test_same_result_bit_for_bit_as_recorded(n, request):
     """For a fixed seed and round count the search returns exactly the tour, configurations and cost
     recorded from the earlier implementation, at 50 and 245 holes."""
     import hashlib
@@ -278,7 +272,7 @@ def test_same_result_bit_for_bit_as_recorded(n, panel, ur5):
     from robotsp.tsp import solve_tsp
 
     rounds, cost_ref, start_ref, digest = RECORDED[n]
-    prob = make_problem(subset(panel, n, seed=0) if n < len(panel) else panel, ur5)
+    prob = request.getfixturevalue(f"problem{n}")
     rows = np.asarray(solve_tsp(prob.task_points(), solver="two_opt", start=0, seed=0).tour[1:], np.int64) - 1
     res = improve(
         prob.layers.as_list(), prob.home, prob.cost, rows, points=prob.task_points()[1:],

@@ -1,4 +1,5 @@
-"""``make bench``: the benchmark figures the issues ask for, printed beside the paper's."""
+"""``make bench``: the speed and quality figures of each stage and method, printed beside the paper's values
+where it published them."""
 
 from __future__ import annotations
 
