@@ -282,3 +282,30 @@ def test_same_result_bit_for_bit_as_recorded(n, request):
     assert res.cost == cost_ref
     assert hashlib.sha256((str(res.order.tolist()) + str(res.choice.tolist())).encode()).hexdigest() == digest
     assert res.stats.rounds == rounds
+
+
+def test_search_params_are_validated_and_stats_are_typed():
+    """SearchParams refuses bad values by name and is frozen; a result's statistics are a SearchStats record
+    whose counts add up (every applied move and kick counted once) and whose dict view groups them."""
+    import dataclasses
+
+    from robotsp.gtsp.search import SearchParams, SearchStats
+
+    for kw, match in (({"seed": -1}, "seed"), ({"neighbours": 0}, "neighbours"), ({"rounds": 1.5}, "rounds")):
+        with pytest.raises(InputError, match=match):
+            SearchParams(**kw)
+    params = SearchParams(time_limit=None, rounds=3)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        params.seed = 1
+    layers, home, pts = instance(2, 25)
+    res = improve(layers, home, cost, np.arange(25), points=pts, time_limit=None, rounds=30, seed=2)
+    s = res.stats
+    assert isinstance(s, SearchStats) and s.rounds == 30 and s.seed == 2
+    assert res.info["moves"] == {"two_opt": s.two_opt, "or_opt": s.or_opt, "swap": s.swap}
+    assert res.info["kicks"] == {"double_bridge": s.double_bridge, "configuration": s.configuration_kicks}
+    assert s.two_opt + s.or_opt + s.swap > 0 and s.evaluations >= s.two_opt + s.or_opt + s.swap
+    assert s.phases[0] == ("start", res.start_cost) and s.phases[-1] == ("iterated", res.cost)
+    for move, field in ((Move.TWO_OPT, "two_opt"), (Move.OR_OPT, "or_opt"), (Move.SWAP, "swap")):
+        only = improve(layers, home, cost, np.arange(25), points=pts, time_limit=None, rounds=5, moves=move)
+        counts = {f: getattr(only.stats, f) for f in ("two_opt", "or_opt", "swap")}
+        assert counts[field] > 0 and sum(counts.values()) == counts[field], (move, counts)
