@@ -14,6 +14,15 @@ def reverse_range(tour, pos, start, length):
     """Reverse the cyclic position range start .. start+length-1 of ``tour``, keeping ``pos`` its inverse."""
     n = len(tour)
     i = start
+    if start + length <= n:  # no wrap: a plain loop, which the compiler keeps tight
+        j = start + length - 1
+        while i < j:
+            a, b = tour[i], tour[j]
+            tour[i], tour[j] = b, a
+            pos[b], pos[a] = i, j
+            i += 1
+            j -= 1
+        return
     j = (start + length - 1) % n
     for _ in range(length // 2):
         a, b = tour[i], tour[j]

@@ -76,9 +76,10 @@ def f_index(W, x):
 
 @inline
 def f_reset(W):
-    for k in range(W.count[0]):
-        W.mark[W.fid[k]] = 0
-    W.count[0] = 0
+    Fid, count, mark = W.fid, W.count, W.mark
+    for k in range(count[0]):
+        mark[Fid[k]] = 0
+    count[0] = 0
 
 
 @inline
@@ -141,7 +142,7 @@ def chain(P, W, x0, c0, xe, ce, nrun):
     """Best configurations of the freed run W.run[:nrun] between the fixed (x0, c0) and (xe, ce): a
     layered shortest path. Writes them to W.fc and returns its cost (inf if a leg is not pooled)."""
     m, nb_off, pool = P.m, P.nb_off, P.pool
-    v, v2, back, run, runk = W.v, W.v2, W.back, W.run, W.runk
+    Fc, v, v2, back, run, runk = W.fc, W.v, W.v2, W.back, W.run, W.runk
     r0 = run[0]
     e = find(P, x0, r0)
     if e < 0:
@@ -171,48 +172,10 @@ def chain(P, W, x0, c0, xe, ce, nrun):
         return np.inf
     j = arg
     for s in range(nrun - 1, -1, -1):
-        W.fc[runk[s]] = j
+        Fc[runk[s]] = j
         if s > 0:
             j = back[s, j]
     return best
-
-
-@inline
-def lower_bound_fails(P, S, W, old, eps):
-    """True if a lower bound proves that the move cannot gain more than eps (or needs an unpooled pair)."""
-    m, nb_off, nb_lb, pool = P.m, P.nb_off, P.nb_lb, P.pool
-    cfg = S.cfg
-    Fid, Fp, Fn = W.fid, W.fp, W.fn
-    nF = W.count[0]
-    # block minima of every new leg at the freed targets ...
-    lb = 0.0
-    for k in range(nF):
-        f = Fid[k]
-        e = find(P, Fp[k], f)
-        if e < 0:
-            return True
-        lb += nb_lb[e]
-        if f_index(W, Fn[k]) < 0:
-            e = find(P, f, Fn[k])
-            if e < 0:
-                return True
-            lb += nb_lb[e]
-    if lb >= old - eps:
-        return True
-    # ... and a leg from a fixed neighbour costs at least the minimum over the freed target's layer
-    for k in range(nF):
-        f = Fid[k]
-        for side in range(2):
-            x = Fp[k] if side == 0 else Fn[k]
-            if f_index(W, x) >= 0:
-                continue
-            e = find(P, x, f)
-            off = nb_off[e]
-            best = np.inf
-            for j in range(m[f]):
-                best = min(best, block_cost(pool, m, off, x, cfg[x], f, j))
-            lb += best - nb_lb[e]
-    return lb >= old - eps
 
 
 @jit
@@ -220,6 +183,7 @@ def evaluate(P, S, W, use_lb, eps, counters):
     """Cost change of the move given by the free set F and its new neighbours, with the freed targets'
     configurations re-chosen optimally (left in W.fc); inf if it needs an unpooled pair or, with
     ``use_lb``, if a lower bound proves that it cannot gain more than eps."""
+    m, nb_off, nb_lb, pool = P.m, P.nb_off, P.nb_lb, P.pool
     tour, pos, cfg, E = S.tour, S.pos, S.cfg, S.leg
     Fid, Fp, Fn, run, runk = W.fid, W.fp, W.fn, W.run, W.runk
     n1 = len(tour)
@@ -231,7 +195,35 @@ def evaluate(P, S, W, use_lb, eps, counters):
         if f_index(W, tour[nxt(i, n1)]) < 0:
             old += E[i]
     if use_lb:
-        if lower_bound_fails(P, S, W, old, eps):
+        # block minima of every new leg at the freed targets ...
+        lb = 0.0
+        for k in range(nF):
+            f = Fid[k]
+            e = find(P, Fp[k], f)
+            if e < 0:
+                return np.inf
+            lb += nb_lb[e]
+            if f_index(W, Fn[k]) < 0:
+                e = find(P, f, Fn[k])
+                if e < 0:
+                    return np.inf
+                lb += nb_lb[e]
+        if lb >= old - eps:
+            return np.inf
+        # ... and a leg from a fixed neighbour costs at least the minimum over the freed target's layer
+        for k in range(nF):
+            f = Fid[k]
+            for side in range(2):
+                x = Fp[k] if side == 0 else Fn[k]
+                if f_index(W, x) >= 0:
+                    continue
+                e = find(P, x, f)
+                off = nb_off[e]
+                best = np.inf
+                for j in range(m[f]):
+                    best = min(best, block_cost(pool, m, off, x, cfg[x], f, j))
+                lb += best - nb_lb[e]
+        if lb >= old - eps:
             return np.inf
     counters[Count.DP] += 1
     new = 0.0
@@ -266,147 +258,30 @@ def commit(P, S, W, Q, fs, delta, counters, check):
     leg costs at them and queue them and their neighbours."""
     pos, cfg = S.pos, S.cfg
     n1 = len(pos)
-    Fid = W.fid
-    for k in range(W.count[0]):
-        cfg[Fid[k]] = W.fc[k]
-    for k in range(W.count[0]):
+    Fid, Fp, Fn, Fc, nF = W.fid, W.fp, W.fn, W.fc, W.count[0]
+    for k in range(nF):
+        cfg[Fid[k]] = Fc[k]
+    for k in range(nF):
         refresh(P, S, pos[Fid[k]])
         refresh(P, S, prv(pos[Fid[k]], n1))
         push(Q, Fid[k])
-        push(Q, W.fp[k])
-        push(Q, W.fn[k])
+        push(Q, Fp[k])
+        push(Q, Fn[k])
     fs[0] += delta
     if check:
         verify(P, S, fs, counters, 1e-9)
 
 
-@inline
-def try_two_opt(t, c, pt, st, pc, sc, P, S, W, Q, fs, counters, eps, check):
-    """2-opt making c adjacent to t (either side), applied if it gains; True if applied."""
-    tour, pos = S.tour, S.pos
-    n1 = len(tour)
-    i, j = pos[t], pos[c]
-    # new legs (t, c), (st, sc): reverse the path st .. c
-    if st != c and sc != t:
-        f_reset(W)
-        for x in (t, st, c, sc):
-            f_add(W, S, x)
-        f_set_next(W, c, pc)
-        f_set_prev(W, st, tour[nxt(pos[st], n1)])
-        f_link(W, t, c)
-        f_link(W, st, sc)
-        counters[Count.EVALS] += 1
-        d = evaluate(P, S, W, True, eps, counters)
-        if d < -eps:
-            reverse_path(S, nxt(i, n1), j)
-            commit(P, S, W, Q, fs, d, counters, check)
-            counters[Count.TWO_OPT] += 1
-            return True
-    # new legs (pt, pc), (t, c): reverse the path t .. pc
-    if pt != c and pc != t:
-        f_reset(W)
-        for x in (t, pt, c, pc):
-            f_add(W, S, x)
-        f_set_next(W, pc, tour[prv(pos[pc], n1)])
-        f_set_prev(W, t, st)
-        f_link(W, pt, pc)
-        f_link(W, t, c)
-        counters[Count.EVALS] += 1
-        d = evaluate(P, S, W, True, eps, counters)
-        if d < -eps:
-            reverse_path(S, i, prv(j, n1))
-            commit(P, S, W, Q, fs, d, counters, check)
-            counters[Count.TWO_OPT] += 1
-            return True
-    return False
-
-
-@inline
-def try_or_opt(t, c, pc, P, S, W, Q, fs, counters, eps, check):
-    """Or-opt: the segment of 1–3 targets starting (side 0) or ending (side 1) at t, moved next to c; the
-    first gaining one applied; True if applied."""
-    tour, pos = S.tour, S.pos
-    n1 = len(tour)
-    n = n1 - 1
-    i, j = pos[t], pos[c]
-    for L in range(1, 4):
-        for side in range(2):
-            if side == 1 and L == 1:
-                continue
-            p = i if side == 0 else i - L + 1
-            e = p + L - 1
-            if p < 1 or e > n or (p <= j <= e):
-                continue
-            s1, sL = tour[p], tour[e]
-            Pp, Nn = tour[p - 1], tour[nxt(e, n1)]
-            for place in range(2):  # c just before t (place 0) or just after it (place 1)
-                rev = (side == 0) == (place == 1)
-                X = c if place == 0 else pc
-                x = pos[X]
-                if (p <= x <= e) or X == Pp:
-                    continue
-                Y = tour[nxt(x, n1)]
-                f_reset(W)
-                for z in (Pp, Nn, X, Y, s1, sL):
-                    f_add(W, S, z)
-                if rev:
-                    if L > 1:
-                        f_set_next(W, sL, tour[e - 1])
-                        f_set_prev(W, s1, tour[p + 1])
-                    f_link(W, Pp, Nn)
-                    f_link(W, X, sL)
-                    f_link(W, s1, Y)
-                else:
-                    f_link(W, Pp, Nn)
-                    f_link(W, X, s1)
-                    f_link(W, sL, Y)
-                counters[Count.EVALS] += 1
-                d = evaluate(P, S, W, True, eps, counters)
-                if d < -eps:
-                    move_segment(S, p, L, x, rev)
-                    commit(P, S, W, Q, fs, d, counters, check)
-                    counters[Count.OR_OPT] += 1
-                    return True
-    return False
-
-
-@inline
-def try_swap(t, pt, st, pc, sc, P, S, W, Q, fs, counters, eps, check):
-    """Swap: t goes right after c (swapped with sc) or right before it (with pc); True if applied."""
-    tour, pos = S.tour, S.pos
-    n1 = len(tour)
-    i = pos[t]
-    for side in range(2):
-        v = sc if side == 0 else pc
-        if v == 0 or v == t or v == st or v == pt:
-            continue
-        k = pos[v]
-        pv, sv = tour[prv(k, n1)], tour[nxt(k, n1)]
-        f_reset(W)
-        for z in (pt, t, st, pv, v, sv):
-            f_add(W, S, z)
-        f_link(W, pt, v)
-        f_link(W, v, st)
-        f_link(W, pv, t)
-        f_link(W, t, sv)
-        counters[Count.EVALS] += 1
-        d = evaluate(P, S, W, True, eps, counters)
-        if d < -eps:
-            tour[i], tour[k] = v, t
-            pos[v], pos[t] = i, k
-            commit(P, S, W, Q, fs, d, counters, check)
-            counters[Count.SWAP] += 1
-            return True
-    return False
-
-
 @jit
 def try_target(t, P, S, W, Q, fs, counters, mask, eps, check):
     """The first improving move that makes target t adjacent to one of its candidates, applied; True if
-    there was one."""
+    there was one: 2-opt (either side), Or-opt of the segment of 1–3 targets starting (side 0) or ending
+    (side 1) at t moved next to c, swap of t with c's neighbour. One kernel: split into calls, numba's
+    reference counting of the array arguments costs more than the moves."""
     cand_ptr, cand_idx, nb_lb = P.cand_ptr, P.cand_idx, P.nb_lb
     tour, pos, E = S.tour, S.pos, S.leg
     n1 = len(tour)
+    n = n1 - 1
     ci = cand_ptr[t] - 1
     last = cand_ptr[t + 1] - 1
     while ci < last:
@@ -421,12 +296,97 @@ def try_target(t, P, S, W, Q, fs, counters, mask, eps, check):
         pt, st = tour[prv(i, n1)], tour[nxt(i, n1)]
         pc, sc = tour[prv(j, n1)], tour[nxt(j, n1)]
         if mask & TWO_OPT:
-            if try_two_opt(t, c, pt, st, pc, sc, P, S, W, Q, fs, counters, eps, check):
-                return True
+            # new legs (t, c), (st, sc): reverse the path st .. c
+            if st != c and sc != t:
+                f_reset(W)
+                for x in (t, st, c, sc):
+                    f_add(W, S, x)
+                f_set_next(W, c, pc)
+                f_set_prev(W, st, tour[nxt(pos[st], n1)])
+                f_link(W, t, c)
+                f_link(W, st, sc)
+                counters[Count.EVALS] += 1
+                d = evaluate(P, S, W, True, eps, counters)
+                if d < -eps:
+                    reverse_path(S, nxt(i, n1), j)
+                    commit(P, S, W, Q, fs, d, counters, check)
+                    counters[Count.TWO_OPT] += 1
+                    return True
+            # new legs (pt, pc), (t, c): reverse the path t .. pc
+            if pt != c and pc != t:
+                f_reset(W)
+                for x in (t, pt, c, pc):
+                    f_add(W, S, x)
+                f_set_next(W, pc, tour[prv(pos[pc], n1)])
+                f_set_prev(W, t, st)
+                f_link(W, pt, pc)
+                f_link(W, t, c)
+                counters[Count.EVALS] += 1
+                d = evaluate(P, S, W, True, eps, counters)
+                if d < -eps:
+                    reverse_path(S, i, prv(j, n1))
+                    commit(P, S, W, Q, fs, d, counters, check)
+                    counters[Count.TWO_OPT] += 1
+                    return True
         if mask & OR_OPT:
-            if try_or_opt(t, c, pc, P, S, W, Q, fs, counters, eps, check):
-                return True
+            for L in range(1, 4):
+                for side in range(2):
+                    if side == 1 and L == 1:
+                        continue
+                    p = i if side == 0 else i - L + 1
+                    e = p + L - 1
+                    if p < 1 or e > n or (p <= j <= e):
+                        continue
+                    s1, sL = tour[p], tour[e]
+                    Pp, Nn = tour[p - 1], tour[nxt(e, n1)]
+                    for place in range(2):  # c just before t (place 0) or just after it (place 1)
+                        rev = (side == 0) == (place == 1)
+                        X = c if place == 0 else pc
+                        x = pos[X]
+                        if (p <= x <= e) or X == Pp:
+                            continue
+                        Y = tour[nxt(x, n1)]
+                        f_reset(W)
+                        for z in (Pp, Nn, X, Y, s1, sL):
+                            f_add(W, S, z)
+                        if rev:
+                            if L > 1:
+                                f_set_next(W, sL, tour[e - 1])
+                                f_set_prev(W, s1, tour[p + 1])
+                            f_link(W, Pp, Nn)
+                            f_link(W, X, sL)
+                            f_link(W, s1, Y)
+                        else:
+                            f_link(W, Pp, Nn)
+                            f_link(W, X, s1)
+                            f_link(W, sL, Y)
+                        counters[Count.EVALS] += 1
+                        d = evaluate(P, S, W, True, eps, counters)
+                        if d < -eps:
+                            move_segment(S, p, L, x, rev)
+                            commit(P, S, W, Q, fs, d, counters, check)
+                            counters[Count.OR_OPT] += 1
+                            return True
         if mask & SWAP:
-            if try_swap(t, pt, st, pc, sc, P, S, W, Q, fs, counters, eps, check):
-                return True
+            for side in range(2):
+                v = sc if side == 0 else pc
+                if v == 0 or v == t or v == st or v == pt:
+                    continue
+                k = pos[v]
+                pv, sv = tour[prv(k, n1)], tour[nxt(k, n1)]
+                f_reset(W)
+                for z in (pt, t, st, pv, v, sv):
+                    f_add(W, S, z)
+                f_link(W, pt, v)
+                f_link(W, v, st)
+                f_link(W, pv, t)
+                f_link(W, t, sv)
+                counters[Count.EVALS] += 1
+                d = evaluate(P, S, W, True, eps, counters)
+                if d < -eps:
+                    tour[i], tour[k] = v, t
+                    pos[v], pos[t] = i, k
+                    commit(P, S, W, Q, fs, d, counters, check)
+                    counters[Count.SWAP] += 1
+                    return True
     return False

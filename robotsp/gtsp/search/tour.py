@@ -129,9 +129,9 @@ def tour_cost(P, S):
 @inline
 def refresh(P, S, k):
     """Recompute the cost of the leg from position k to the next."""
-    tour, cfg = S.tour, S.cfg
+    tour, cfg, E = S.tour, S.cfg, S.leg
     a, b = tour[k], tour[nxt(k, len(tour))]
-    S.leg[k] = edge(P, a, cfg[a], b, cfg[b])
+    E[k] = edge(P, a, cfg[a], b, cfg[b])
 
 
 @jit
@@ -143,9 +143,10 @@ def refresh_all(P, S):
 @jit
 def set_tour(P, S, fs, ids):
     """The current tour visits ``ids`` in this order (home first), configurations kept."""
+    tour, pos = S.tour, S.pos
     for k in range(len(ids)):
-        S.tour[k] = ids[k]
-        S.pos[ids[k]] = k
+        tour[k] = ids[k]
+        pos[ids[k]] = k
     refresh_all(P, S)
     fs[0] = tour_cost(P, S)
 
