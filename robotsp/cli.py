@@ -209,10 +209,15 @@ def cmd_tsp(args) -> int:
 
 
 def _method_options(args, method) -> dict:
-    """The options of ``method`` the user gave (None = not given, so the method's own default applies)."""
-    from .methods import option_names
+    """The method options the user gave (None = not given, so the method's own default applies), for
+    ``solve`` to refuse by name those ``method`` does not take; the seed (always set) only where taken."""
+    from .methods import METHODS, option_names
 
-    return {k: getattr(args, k) for k in option_names(method) if getattr(args, k, None) is not None}
+    names = dict.fromkeys(k for m in METHODS.values() for k in option_names(m))
+    given = {k: getattr(args, k) for k in names if getattr(args, k, None) is not None}
+    if "seed" not in option_names(method):
+        given.pop("seed", None)
+    return given
 
 
 def _auto(text: str):

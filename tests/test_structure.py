@@ -173,6 +173,13 @@ def test_cli_forwards_every_declared_method_option():
             assert got[p.name] == (3 if isinstance(p.default, type(None)) else v), (m.name, p.name)
         plain = _method_options(build_parser().parse_args(["solve", "--method", m.name]), m)
         assert set(plain) <= {"seed"}
+    exact = METHODS.get("exact")  # a flag the method does not take is handed on, for solve to refuse by name
+    assert _method_options(
+        build_parser().parse_args(["solve", "--method", "exact", "--rounds", "3"]), exact
+    ) == {
+        "seed": 0,
+        "rounds": 3,
+    }
 
 
 def test_import_loads_only_what_is_used():
