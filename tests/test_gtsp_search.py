@@ -1,4 +1,4 @@
-"""Tests for robotsp.gtsp_search (RoboTSP+): the GTSP local search, checked against Held-Karp, Step 2's
+"""Tests for robotsp.gtsp.search (RoboTSP+): the GTSP local search, checked against Held-Karp, Step 2's
 dynamic programme and costs recomputed from scratch, on synthetic layers and on the UR5 at the panel."""
 
 from itertools import pairwise
@@ -8,9 +8,8 @@ import pytest
 
 from robotsp import make_problem, solve
 from robotsp.errors import InputError
-from robotsp.experiments import subset
 from robotsp.gtsp import solve_gtsp
-from robotsp.gtsp_search import (
+from robotsp.gtsp.search import (
     ALL_MOVES,
     Move,
     SearchResult,
@@ -53,12 +52,6 @@ def check_valid(res, layers):
     n = len(layers)
     assert sorted(res.order.tolist()) == list(range(n))
     assert all(0 <= c < len(layers[t]) for t, c in zip(res.order, res.choice))
-
-
-@pytest.fixture(scope="module")
-def problem50(panel, ur5):
-    """The comparison's 50-hole instance (random subset, seed 0) on the UR5 at π/4."""
-    return make_problem(subset(panel, 50, seed=0), ur5)
 
 
 @pytest.mark.parametrize("seed", range(6))
@@ -216,10 +209,11 @@ def test_tiny_instances(n):
 
 
 def test_robotsp_plus_beats_robotsp_on_the_panel(problem50):
-    """On the comparison's 50-hole instance, robotsp_plus (1 s) is at least 10 % below RoboTSP, below the
-    best GTSP baseline of the committed comparison (PyVRP, 60 s: 11.91), and its Solution is consistent."""
+    """On the comparison's 50-hole instance, robotsp_plus (100 rounds) is at least 10 % below RoboTSP, below
+    the best GTSP baseline of the committed comparison (PyVRP, 60 s: 11.91), and its Solution is
+    consistent."""
     r = solve(None, problem=problem50)
-    p = solve(None, problem=problem50, method="robotsp_plus", time_limit=1.0)
+    p = solve(None, problem=problem50, method="robotsp_plus", time_limit=None, rounds=100)
     assert p.method == "robotsp_plus" and p.solved
     assert p.cspace_cost <= 0.9 * r.cspace_cost and p.cspace_cost < 11.91
     assert sorted(p.order.tolist()) == sorted(r.order.tolist())
@@ -257,3 +251,61 @@ def test_bad_input_raises():
         improve(layers, home, cost, order, rounds=1, moves=["two_opt"])
     with pytest.raises(InputError, match="layer 2"):
         improve(layers[:2] + [np.zeros((0, 6))] + layers[3:], home, cost, order, rounds=1)
+
+
+# cost, start cost and sha256 of the printed order and choice lists, recorded from the search before it became
+# a package (seed 3, Step 1 by two_opt with seed 0, UR5 at pi/4, max_joint_diff)
+RECORDED = {
+    50: (200, 11.80670985872082, 13.549338188133675,
+         "5db3e1336c58150bc0b7992b6a3f52d3e35da2676feb1cd1b5728fb2a231f4aa"),
+    245: (60, 21.658282308833556, 24.058154682874846,
+          "6f5400b095cd4926d91d3dfbd8068f8b7561403e1259fe333a35b0af65d0d401"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("n", sorted(RECORDED))
+def test_same_result_bit_for_bit_as_recorded(n, request):
+    """For a fixed seed and round count the search returns exactly the tour, configurations and cost
+    recorded from the earlier implementation, at 50 and 245 holes."""
+    import hashlib
+
+    from robotsp.tsp import solve_tsp
+
+    rounds, cost_ref, start_ref, digest = RECORDED[n]
+    prob = request.getfixturevalue(f"problem{n}")
+    rows = np.asarray(solve_tsp(prob.task_points(), solver="two_opt", start=0, seed=0).tour[1:], np.int64) - 1
+    res = improve(
+        prob.layers.as_list(), prob.home, prob.cost, rows, points=prob.task_points()[1:],
+        time_limit=None, rounds=rounds, seed=3,
+    )  # fmt: skip
+    assert res.start_cost == start_ref
+    assert res.cost == cost_ref
+    assert hashlib.sha256((str(res.order.tolist()) + str(res.choice.tolist())).encode()).hexdigest() == digest
+    assert res.stats.rounds == rounds
+
+
+def test_search_params_are_validated_and_stats_are_typed():
+    """SearchParams refuses bad values by name and is frozen; a result's statistics are a SearchStats record
+    whose counts add up (every applied move and kick counted once) and whose dict view groups them."""
+    import dataclasses
+
+    from robotsp.gtsp.search import SearchParams, SearchStats
+
+    for kw, match in (({"seed": -1}, "seed"), ({"neighbours": 0}, "neighbours"), ({"rounds": 1.5}, "rounds")):
+        with pytest.raises(InputError, match=match):
+            SearchParams(**kw)
+    params = SearchParams(time_limit=None, rounds=3)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        params.seed = 1
+    layers, home, pts = instance(2, 25)
+    res = improve(layers, home, cost, np.arange(25), points=pts, time_limit=None, rounds=30, seed=2)
+    s = res.stats
+    assert isinstance(s, SearchStats) and s.rounds == 30 and s.seed == 2
+    assert res.info["moves"] == {"two_opt": s.two_opt, "or_opt": s.or_opt, "swap": s.swap}
+    assert res.info["kicks"] == {"double_bridge": s.double_bridge, "configuration": s.configuration_kicks}
+    assert s.two_opt + s.or_opt + s.swap > 0 and s.evaluations >= s.two_opt + s.or_opt + s.swap
+    assert s.phases[0] == ("start", res.start_cost) and s.phases[-1] == ("iterated", res.cost)
+    for move, field in ((Move.TWO_OPT, "two_opt"), (Move.OR_OPT, "or_opt"), (Move.SWAP, "swap")):
+        only = improve(layers, home, cost, np.arange(25), points=pts, time_limit=None, rounds=5, moves=move)
+        counts = {f: getattr(only.stats, f) for f in ("two_opt", "or_opt", "swap")}
+        assert counts[field] > 0 and sum(counts.values()) == counts[field], (move, counts)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import inspect
-from typing import Protocol
+from typing import Any, Protocol
 
 from ..problem import Problem
 from ..solution import Solution
@@ -14,8 +14,10 @@ class Method(Protocol):
     (each with a default); it returns a Solution, one without a sequence if it stopped with no answer."""
 
     name: str
+    display_name: str
 
-    def solve(self, problem: Problem, **options) -> Solution: ...
+    # (*args: Any, **options: Any) is how a type checker accepts any set of keyword-only options
+    def solve(self, problem: Problem, *args: Any, **options: Any) -> Solution: ...
 
 
 def option_names(method: Method) -> tuple[str, ...]:

@@ -11,9 +11,9 @@ from ..solution import Solution
 class GTSPMethod:
     """The RTSP solved as a GTSP by the GTSP solver ``solver`` (see ``robotsp.gtsp.GTSP_SOLVERS``)."""
 
-    def __init__(self, name: str, solver: str):
+    def __init__(self, name: str, solver: str, display_name: str):
         GTSP_SOLVERS.get(solver)
-        self.name, self.solver = name, solver
+        self.name, self.solver, self.display_name = name, solver, display_name
 
     def solve(
         self,
@@ -21,7 +21,7 @@ class GTSPMethod:
         *,
         seed: int = 0,
         time_limit: float = 60.0,
-        effort=None,
+        effort: str | int | None = None,
         progress: bool = False,
     ) -> Solution:
         L = problem.layers

@@ -23,6 +23,7 @@ class RoboTSPPlus:
     work budget: the same answer on any machine; neither given: DEFAULT_TIME_LIMIT s."""
 
     name = "robotsp_plus"
+    display_name = "RoboTSP+"
 
     def solve(
         self,
