@@ -27,6 +27,9 @@ FLANGE = "J6"
 HOME_DEG = (0.0, -20.0, 130.0, 0.0, 70.0, 0.0)
 #: the authors' benchmark script: standoff (m) before each hole
 STANDOFF = 0.01
+#: the authors' benchmark script: the VS060's joint velocity (rad/s) and acceleration (rad/s²) limits
+VELOCITY = (1.0, 0.7, 0.7, 1.0, 0.7, 1.57)
+ACCELERATION = (5.0, 4.25, 4.25, 5.25, 6.0, 8.0)
 #: our TCP axes (x = approach, y, z) in OpenRAVE's manipulator frame (z = direction, x, y): a rotation
 _OPENRAVE_FROM_OURS = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
 
@@ -196,8 +199,6 @@ def cell_mapping(root: Path | None = None) -> dict:
     home and joint velocity/acceleration limits, the drill's TCP and shapes, the obstacles, the standoff;
     obstacles as they are (clearance 0) and contact only where bodies touch (contact margin 0), as
     OpenRAVE's collision checks counted them."""
-    from .robots import PAPER_ACCELERATION, PAPER_VELOCITY
-
     cells = data_dir() / "cells"
     lower, upper = dae_joint_limits(root)
     tcp = tcp_pose(root)
@@ -209,8 +210,8 @@ def cell_mapping(root: Path | None = None) -> dict:
             "home": [_num(v) for v in np.radians(HOME_DEG)],
             "lower": [_num(v) for v in lower],
             "upper": [_num(v) for v in upper],
-            "velocity": list(PAPER_VELOCITY),
-            "acceleration": list(PAPER_ACCELERATION),
+            "velocity": list(VELOCITY),
+            "acceleration": list(ACCELERATION),
         },
         "base": {"xyz": [0.0, 0.0, 0.0]},
         "tool": {

@@ -126,7 +126,8 @@ def make_problem(
     (the targets as given), or a Cell (its robot; the targets with its standoff and free DoF); the default
     is the default cell (``data/cells/airbus_vs060.yaml``)."""
     METRICS.get(metric)
-    instance(tasks, Tasks, "tasks"), instance(robot, (Robot, Cell, None), "robot")
+    instance(tasks, Tasks, "tasks")
+    instance(robot, (Robot, Cell, None), "robot")
     if robot is None:
         robot = default_cell()
     if isinstance(robot, Cell):

@@ -21,8 +21,8 @@ from .tools import Tool, side_drill
 from .validate import number
 
 #: The paper's experimental joint limits (its Denso VS060 runs), the default for every 6-DoF arm.
-PAPER_VELOCITY = (1.0, 0.7, 0.7, 1.0, 0.7, 1.57)  # rad/s
-PAPER_ACCELERATION = (5.0, 4.25, 4.25, 5.25, 6.0, 8.0)  # rad/s²
+PAPER_VELOCITY = paper_cell.VELOCITY  # rad/s
+PAPER_ACCELERATION = paper_cell.ACCELERATION  # rad/s²
 #: m: the step of a linear track's positions tried for each target (its IK runs at each); ``track_step``
 #: of a description or a cell's robot overrides it
 DEFAULT_TRACK_STEP = 0.25
@@ -271,10 +271,13 @@ def _off_chain(xml: str, flange: str) -> tuple[str, ...]:
     position, so the arm is the chain from its base to the flange."""
     import pinocchio as pin
 
+    from .urdf import captured_stderr
+
     try:
-        model = pin.buildModelFromXML(xml)
+        with captured_stderr():  # a faulty URDF is reported, in one line, when the robot is loaded
+            model = pin.buildModelFromXML(xml)
     except (ValueError, RuntimeError):
-        return ()  # reported when the robot is loaded
+        return ()
     if not model.existFrame(flange):
         return ()
     chain = set(model.supports[model.frames[model.getFrameId(flange)].parentJoint])

@@ -54,7 +54,7 @@ def trajectory_samples(samples, solution: Solution, name: str):
     it is the solution's: its joints, one segment per leg, and its start and end at the solution's home."""
     t, Q, seg = samples.t, samples.q, samples.segment
     legs = len(solution.order) + 1
-    tol = max(samples.q_resolution, 1e-9) * 2
+    tol = np.maximum(np.asarray(samples.q_resolution, float), 1e-9) * 2  # per joint column
     if Q.shape[1] != len(solution.home):
         raise InputError(f"{name}: {Q.shape[1]} joints, the solution has {len(solution.home)}")
     if seg.max() != legs - 1 or not np.allclose([Q[0], Q[-1]], solution.home, rtol=0, atol=tol):

@@ -162,18 +162,19 @@ class Solution:
         incomplete solution's planned legs, end to end (a missing leg is absent from the leg index)."""
         if not (self.complete or (partial and self.legs is not None)):
             raise IncompleteError("the solution has no complete trajectory (Step 3 not run, or a leg failed)")
-        planned = [(k, leg) for k, leg in enumerate(self.legs) if not leg.failed]
+        legs = self.legs or ()
+        planned = [(k, leg.trajectory) for k, leg in enumerate(legs) if leg.trajectory is not None]
         if not planned:
             raise IncompleteError("no leg of the solution was planned: there is no trajectory")
         ts, qs, seg, t0 = [], [], [], 0.0
-        for k, leg in planned:
-            t, q = leg.trajectory.sample(dt)
-            if ts and len(t) > 1 and not self.legs[k - 1].failed:  # repeats the previous leg's last sample
+        for k, traj in planned:
+            t, q = traj.sample(dt)
+            if ts and len(t) > 1 and not legs[k - 1].failed:  # repeats the previous leg's last sample
                 t, q = t[1:], q[1:]
             ts.append(t + t0)
             qs.append(q)
             seg.append(np.full(len(t), k))
-            t0 += leg.trajectory.duration
+            t0 += traj.duration
         return np.concatenate(ts), np.vstack(qs), np.concatenate(seg)
 
     def _trajectories(self) -> list[Trajectory]:

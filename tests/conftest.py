@@ -5,7 +5,6 @@ headless Chromium for the browser tests."""
 import numpy as np
 import pytest
 
-from robotsp.experiments import subset
 from robotsp.ik import compute_layers
 from robotsp.problem import make_problem
 from robotsp.robot import load_robot
@@ -30,8 +29,8 @@ def layers(panel, ur5):
 
 @pytest.fixture(scope="session")
 def problem50(panel, ur5):
-    """The comparison's 50-hole instance (random subset, seed 0) on the UR5 at π/4."""
-    return make_problem(subset(panel, 50, seed=0), ur5)
+    """A 50-hole instance (a random subset drawn with seed 0) on the UR5 at π/4."""
+    return make_problem(panel.sample(50, seed=0), ur5)
 
 
 @pytest.fixture(scope="session")

@@ -30,8 +30,13 @@ from robotsp.tasks import Tasks, load_tasks, quaternions_wxyz
 
 
 def shipped(name: str = DEFAULT_CELL) -> dict:
-    """A shipped cell file as a mapping, to vary and write elsewhere."""
-    return yaml.safe_load(cell_path(name).read_text())
+    """A shipped cell file as a mapping, to vary and write elsewhere (its mesh paths made absolute)."""
+    path = cell_path(name)
+    spec = yaml.safe_load(path.read_text())
+    for s in spec.get("obstacles", []) + (spec.get("tool") or {}).get("shapes", []):
+        if "mesh" in s:
+            s["mesh"] = str((path.parent / s["mesh"]).resolve())
+    return spec
 
 
 def write(folder: Path, spec: dict, name: str = "cell.yaml") -> Path:
@@ -80,10 +85,11 @@ def solve_and_check(tmp_path, cell_file, tasks_file, *extra) -> tuple[dict, str]
 
 
 # --------------------------------------------------------------------------- the paper's cells
-@pytest.mark.parametrize("cell, robot", [("airbus_vs060", "denso_vs060"), ("airbus_ur5", "ur5")])
+@pytest.mark.parametrize("cell, robot", [("airbus_ur5", "ur5")])
 def test_shipped_cell_reproduces_the_built_in_set_up(panel, cell, robot):
-    """The shipped cell file gives the layers of the built-in set-up (the arm with default_scene: floor and
-    plate fitted behind the holes) on all 245 holes, and the same Steps 1-2 solution."""
+    """The shipped UR5 cell file gives the layers of the built-in set-up (the arm with default_scene: floor
+    and plate fitted behind the holes) on all 245 holes, and the same Steps 1-2 solution (the VS060's cell is
+    the paper's own, tested in test_paper_cell)."""
     c = load_cell(cell)
     built_in = load_robot(robot, default_scene(panel))
     a, b = compute_layers(c.targets(panel), c.robot, np.pi / 4), compute_layers(panel, built_in, np.pi / 4)
@@ -174,10 +180,11 @@ def test_a_users_urdf_in_a_cell(tmp_path, panel):
 
 # --------------------------------------------------------------------------- mesh obstacles
 def fin_cell(folder: Path, clearance: float, fin: bool = True) -> Path:
-    """The paper's cell with a clearance, plus (if ``fin``) a thin fin, an STL mesh, standing out of the
-    panel between two holes."""
+    """A VS060 cell of boxes and cylinders (tests/data/vs060_pistol_plate.yaml) with a clearance, plus (if
+    ``fin``) a thin fin, an STL mesh, standing out of the plate between two holes."""
     trimesh.creation.box((0.17, 0.01, 0.1)).export(folder / "fin.stl")
-    spec = dict(shipped(), clearance=clearance)
+    spec = dict(yaml.safe_load((Path(__file__).parent / "data" / "vs060_pistol_plate.yaml").read_text()))
+    spec["clearance"] = clearance
     if fin:
         spec["obstacles"] = [*spec["obstacles"], {"name": "fin", "mesh": "fin.stl", "xyz": [0.485, 0, 0.45]}]
     return write(folder, spec, f"{'fin' if fin else 'free'}{clearance}.yaml")

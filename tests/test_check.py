@@ -205,7 +205,8 @@ def test_the_checker_checks_every_pair_the_planner_checks(name):
     assert planner <= checked
     exempt = {frozenset(p) for p in model.exempt}
     assert not exempt & checked and exempt
-    assert frozenset(("base_link", "obstacle:floor")) in exempt  # the base stands on the floor
+    if any(s.name == "floor" for s in c.obstacles):  # the base stands on it (the paper's cell has no floor)
+        assert frozenset(("base_link", "obstacle:floor")) in exempt
 
 
 # --------------------------------------------------------------------------- the command line

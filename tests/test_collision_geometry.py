@@ -182,8 +182,13 @@ def test_a_box_half_a_millimetre_from_the_drill_tip_collides(gap, hit):
 
     robot = load_robot("denso_vs060")
     q = robot.home + np.array([0.6, 0, 0, 0, 0, 0])
+    # the tool's foremost point along the drilling axis (the bit's end), in the TCP frame
+    inv = np.linalg.inv(robot.tool.tcp)
+    cylinders = [s for s in robot.tool.shapes if s.kind is ShapeKind.CYLINDER]
+    ends = [inv @ s.pose @ [0, 0, z * s.size[1] / 2, 1] for s in cylinders for z in (-1, 1)]
+    tip = max(e[0] for e in ends)
     offset = np.eye(4)
-    offset[0, 3] = gap + 0.05  # the box's near face ``gap`` ahead of the tip, along the drilling axis
+    offset[0, 3] = tip + gap + 0.05  # the box's near face ``gap`` ahead of the tip, along the drilling axis
     pose = robot.tool_pose(q) @ offset
     near = robot.with_obstacles([Shape("block", ShapeKind.BOX, (0.1, 0.1, 0.1), pose)])
     assert near.worker().in_collision(q)[0] == hit

@@ -44,9 +44,9 @@ def test_an_output_equal_to_an_input_is_refused(tmp_path, tasks, capsys):
 
 def test_outputs_equal_to_each_other_are_refused(tmp_path, tasks, capsys):
     """--out and --trajectory (or --html) naming one file, also as ./name: exit 2 before any work."""
-    out = tmp_path / "s.json"
+    out = tmp_path / "s.csv"
     args = ["solve", "--tasks", str(tasks), "--out", str(out)]
-    assert main([*args, "--trajectory", str(tmp_path / "." / "s.json")]) == EXIT_BAD_INPUT
+    assert main([*args, "--trajectory", str(tmp_path / "." / "s.csv")]) == EXIT_BAD_INPUT
     _one_line(capsys, "--trajectory", "same file as --out")
     assert main([*args, "--no-plan", "--html", str(out)]) == EXIT_BAD_INPUT
     _one_line(capsys, "--html", "same file")

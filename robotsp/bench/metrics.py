@@ -9,15 +9,15 @@ from functools import partial
 
 import numpy as np
 
+from .. import paper
 from ..metrics import METRICS, pairwise_cost
-from ..paper import METRIC_CPU
 from ..robots import PAPER_ACCELERATION, PAPER_VELOCITY
 from ..sequence import shortest_layered_path
 
 VELOCITY = np.array(PAPER_VELOCITY)
 ACCELERATION = np.array(PAPER_ACCELERATION)
 #: Suárez-Ruiz et al. 2018, metric CPU time at 245 holes (s).
-PAPER_SECONDS = {name: seconds[-1] for name, seconds in METRIC_CPU.items()}
+PAPER_SECONDS = paper.metrics().query("n == 245").set_index("metric")["cpu_time"].to_dict()
 
 
 def synthetic_layers(n_layers: int = 245, mean_size: int = 29, d: int = 6, seed: int = 0) -> list[np.ndarray]:
