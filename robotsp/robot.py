@@ -116,22 +116,17 @@ class Robot:
             raise InputError(
                 f"robot {self.name}: its IK locks joint {desc.locked_joint + 1}; give a step size"
             )
-        k = desc.locked_joint
-        values = joint_grid(self.lower[k], self.upper[k], step)
-        return AnalyticIK(
-            self.model,
-            self.model.frames[self.base_frame].name,
-            self.flange_name,
-            name=self.name,
-            locked_joint=k,
-            locked_values=tuple(values),
-        )
+        return self._locked_ik(desc.locked_joint, step)
 
     @cached_property
     def _track_ik(self) -> AnalyticIK:
         """The IK of a 6R arm on a linear track: the arm's solutions at each ``track_step`` (m) position."""
         (k,) = prismatic_joints(self.model)
-        values = joint_grid(self.lower[k], self.upper[k], self.description.track_step)
+        return self._locked_ik(k, self.description.track_step)
+
+    def _locked_ik(self, k: int, step: float) -> AnalyticIK:
+        """The IK of the other joints at each value of joint ``k`` on a grid of ``step`` within its limits."""
+        values = joint_grid(self.lower[k], self.upper[k], step)
         return AnalyticIK(
             self.model,
             self.model.frames[self.base_frame].name,
