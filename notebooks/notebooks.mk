@@ -7,7 +7,7 @@
 NB_DIR      := notebooks
 NB_NAMES    := 00_demo 01_tsp_solvers 02_metrics 03_discretization 04_comparison 05_illustrations 06_robots \
                07_reproduction
-NB_TIMEOUT  ?= 1200
+NB_TIMEOUT  ?= 3600
 NB_DEPS     := $(wildcard robotsp/*.py robotsp/*/*.py) $(STAMP)
 
 ifeq ($(QUICK),)

@@ -63,8 +63,9 @@ def run_cases(
     desc: str | None = None,
     progress: bool = True,
 ) -> pd.DataFrame:
-    """``fn(**case)`` for every case, in parallel, rows in case order; a case that raises becomes a row of its
-    case's scalar values with the error in ``note``, so one failure does not end the sweep.
+    """``fn(**case)`` for every case, in parallel (the largest first, see ``_size``), rows in case order; a
+    case that raises becomes a row of its case's scalar values with the error in ``note``, so one failure
+    does not end the sweep.
 
     ``n_jobs`` joblib workers (processes), or ``scheduler`` (a dask.distributed address, Cluster or Client):
     the same cases on that cluster through joblib's dask backend."""
@@ -74,18 +75,29 @@ def run_cases(
     if not all(isinstance(c, dict) for c in cases):
         raise InputError("cases must be dicts of keyword arguments")
     _check_n_jobs(n_jobs)
-    jobs = (joblib.delayed(_guarded)(fn, c) for c in cases)
-    rows: list[dict] = []
+    # largest targets count first, so that no long case starts last and leaves the other workers idle
+    dispatch = sorted(range(len(cases)), key=lambda i: -_size(cases[i]))
+    jobs = (joblib.delayed(_guarded)(fn, cases[i]) for i in dispatch)
+    outs: list = [None] * len(cases)
     results = tqdm(_parallel(jobs, n_jobs, scheduler), total=len(cases), desc=desc, disable=not progress)
-    for out in results:
-        rows.extend([out] if isinstance(out, dict) else out)
-    return pd.DataFrame(rows)
+    for i, out in zip(dispatch, results):
+        outs[i] = [out] if isinstance(out, dict) else out
+    return pd.DataFrame([row for out in outs for row in out])
+
+
+def _size(case: dict) -> float:
+    """A cheap guess of a case's cost: its targets (``n``) times its free-DoF divisor (configurations per
+    target grow with it); 0 without either."""
+    n, divisor = case.get("n", 0), case.get("divisor", 1)
+    ok = all(isinstance(v, Real) and not isinstance(v, bool) for v in (n, divisor))
+    return float(n) * float(divisor) if ok else 0.0
 
 
 def _parallel(jobs, n_jobs: int, scheduler) -> Iterator:
     """Results of the delayed jobs, in order, from joblib's default backend or a dask cluster."""
     if scheduler is None:
-        yield from joblib.Parallel(n_jobs=n_jobs, return_as="generator")(jobs)
+        # one case per task: cases run seconds to minutes, and batching short ones would pair them with long
+        yield from joblib.Parallel(n_jobs=n_jobs, batch_size=1, return_as="generator")(jobs)
         return
     from distributed import Client
 
@@ -380,10 +392,11 @@ def comparison_benchmark(
     sizes: Sequence[int] = (10,) + SIZES,
     methods: Sequence[str] = ("robotsp", "tsp_cspace", "gtsp_lkh", "gtsp_pyvrp", "exact"),
     *,
-    gtsp_time_limit: float = 30.0,
+    gtsp_time_limit: float | None = 30.0,
     lkh_efforts: Sequence[str] = ("medium",),
     lkh_trials: Sequence[int] = (),
     lkh_trials_max_targets: int = 50,
+    pyvrp_iterations: Sequence[int] = (),
     plus_rounds: int | None = None,
     exact_max_targets: int = 10,
     seed: int = 0,
@@ -395,14 +408,19 @@ def comparison_benchmark(
 ) -> pd.DataFrame:
     """Every method at π/4 on the same seeded random subsets: n, method, cpu_time (total, s), cspace_cost
     (NaN when unsolved), execution_time (s), failures, solved, stopped_by_limit, gap = cspace_cost / exact's
-    at that n − 1. ``exact`` runs only where n <= exact_max_targets; GTSP solvers stop after
-    ``gtsp_time_limit`` wall-clock seconds. ``gtsp_lkh`` runs once per LKH effort level of ``lkh_efforts``,
-    a level other than "medium" labelled ``gtsp_lkh_<level>``; and once per trial count of ``lkh_trials``
-    (LKH's MAX_TRIALS, one run, no time limit: the paper's GLKH settings, 100/500/1000), labelled
-    ``gtsp_lkh<trials>``, where n <= lkh_trials_max_targets (a work budget: the same answer on any
-    machine). ``plus_rounds``: RoboTSP+ stops after that many rounds, not at its CPU time limit."""
+    at that n − 1. ``exact`` runs only where n <= exact_max_targets.
+
+    Work-limited rows (the same answer on any machine): ``gtsp_lkh`` once per trial count of ``lkh_trials``
+    (LKH's MAX_TRIALS, one run: the paper's GLKH settings, 100/500/1000), labelled ``gtsp_lkh<trials>``,
+    where n <= lkh_trials_max_targets; ``gtsp_pyvrp`` once per count of ``pyvrp_iterations``, labelled
+    ``gtsp_pyvrp<iterations>``; ``plus_rounds``: RoboTSP+ stops after that many rounds, not at its CPU
+    time limit. Time-limited rows, only where ``gtsp_time_limit`` (wall-clock seconds) is given:
+    ``gtsp_lkh`` once per effort level of ``lkh_efforts`` (a level other than "medium" labelled
+    ``gtsp_lkh_<level>``) and ``gtsp_pyvrp``."""
     sizes, methods = _check_sizes(sizes), _check_names(methods, METHODS, "methods")
-    seed, gtsp_time_limit = _check_options(seed, n_jobs, robot, gtsp_time_limit=gtsp_time_limit)
+    (seed,) = _check_options(seed, n_jobs, robot)
+    gtsp_time_limit = optional_positive(gtsp_time_limit, "gtsp_time_limit")
+    timed = gtsp_time_limit is not None
     plan_time = optional_positive(plan_time, "plan_time")
     if (
         isinstance(exact_max_targets, bool)
@@ -414,6 +432,7 @@ def comparison_benchmark(
         raise InputError(f"lkh_efforts must be a list of {', '.join(LKH_EFFORT)}, got {lkh_efforts!r}")
     trials = [integer(t, "lkh_trials", low=1) for t in lkh_trials]
     trials_max = integer(lkh_trials_max_targets, "lkh_trials_max_targets", low=1)
+    iterations = [integer(it, "pyvrp_iterations", low=1) for it in pyvrp_iterations]
     if plus_rounds is not None:
         plus_rounds = integer(plus_rounds, "plus_rounds", low=1)
     everywhere = max(sizes)
@@ -421,11 +440,13 @@ def comparison_benchmark(
         "gtsp_lkh": [
             ({"time_limit": gtsp_time_limit, "effort": e}, "gtsp_lkh" if e == "medium" else f"gtsp_lkh_{e}",
              everywhere)
-            for e in dict.fromkeys(lkh_efforts)
+            for e in (dict.fromkeys(lkh_efforts) if timed else ())
         ]
         + [({"time_limit": math.inf, "effort": t}, f"gtsp_lkh{t}", trials_max)
            for t in dict.fromkeys(trials)],
-        "gtsp_pyvrp": [({"time_limit": gtsp_time_limit}, None, everywhere)],
+        "gtsp_pyvrp": ([({"time_limit": gtsp_time_limit}, None, everywhere)] if timed else [])
+        + [({"time_limit": math.inf, "effort": it}, f"gtsp_pyvrp{it}", everywhere)
+           for it in dict.fromkeys(iterations)],
         "exact": [({}, None, exact_max_targets)],
         "robotsp_plus": [({} if plus_rounds is None else {"rounds": plus_rounds, "time_limit": None}, None,
                           everywhere)],

@@ -4,6 +4,7 @@ from the saved CSV without re-solving."""
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -49,16 +50,26 @@ COLORS = {
 NAMES = {
     **display_names(TSP_SOLVERS, METRICS, METHODS),
     "gtsp_glkh": "GTSP (GLKH)",
-    "gtsp_lkh100": "GTSP (LKH, 100 trials)",
-    "gtsp_glkh100": "GTSP (GLKH, 100 trials)",
-    "gtsp_lkh500": "GTSP (LKH, 500 trials)",
-    "gtsp_glkh500": "GTSP (GLKH, 500 trials)",
-    "gtsp_lkh1000": "GTSP (LKH, 1000 trials)",
-    "gtsp_glkh1000": "GTSP (GLKH, 1000 trials)",
-    "gtsp_pyvrp": "GTSP (PyVRP)",
-    "gtsp_lkh_low": "GTSP (LKH, 60 s, trials = clusters)",
-    "gtsp_lkh_high": "GTSP (LKH, 60 s, 10 runs)",
+    "gtsp_lkh_low": "GTSP (LKH, time limit, trials = clusters)",
+    "gtsp_lkh_high": "GTSP (LKH, time limit, 10 runs)",
 }
+#: work-limited variants, <prefix><count>: their display name's pattern
+BUDGETED = {
+    "gtsp_lkh": "GTSP (LKH, {} trials)",
+    "gtsp_glkh": "GTSP (GLKH, {} trials)",
+    "gtsp_pyvrp": "GTSP (PyVRP, {} iterations)",
+}
+
+
+def display_name(key) -> str:
+    """The name a figure shows for a variant: a registry member's, or a work-limited variant's."""
+    key = str(key)
+    if key in NAMES:
+        return NAMES[key]
+    m = re.fullmatch(r"([a-z_]+?)(\d+)", key)
+    return BUDGETED[m[1]].format(m[2]) if m and m[1] in BUDGETED else key
+
+
 MARKERS = "os^vDPX*"
 
 
@@ -92,7 +103,9 @@ _PAPER_LINE = {"ls": "--", "color": "k", "marker": "s", "mfc": "none", "lw": 1.3
 
 
 def _color(key, i: int) -> str:
-    return COLORS.get(key, f"C{5 + i % 5}")
+    """A variant's colour; an unlisted work-limited variant takes its solver's (as gtsp_pyvrp5000)."""
+    key = str(key)
+    return COLORS.get(key) or COLORS.get(key.rstrip("0123456789"), f"C{5 + i % 5}")
 
 
 def _series(ax, df, key_col, x, y, *, paper: bool, order: Sequence, scale: float = 1.0) -> None:
@@ -105,7 +118,7 @@ def _series(ax, df, key_col, x, y, *, paper: bool, order: Sequence, scale: float
             continue
         xs, ys = d[x].to_numpy(float), d[y].to_numpy(float) * scale
         name, style = (
-            NAMES.get(key, str(key)),
+            display_name(key),
             dict(color=_color(key, i), marker=MARKERS[i % len(MARKERS)], ms=5),
         )
         if paper:
@@ -130,7 +143,7 @@ def _legend(fig: Figure, keys: Sequence, with_paper: bool, extra: Sequence = (),
     """One legend below the panels: a colour per variant, then line style = ours (solid) vs the paper's
     (dashed)."""
     handles = [
-        Line2D([], [], color=_color(k, i), lw=2, marker=MARKERS[i % len(MARKERS)], label=NAMES.get(k, str(k)))
+        Line2D([], [], color=_color(k, i), lw=2, marker=MARKERS[i % len(MARKERS)], label=display_name(k))
         for i, k in enumerate(keys)
     ]
     handles.append(Line2D([], [], color="k", ls="-", lw=1.8, label=ours))
@@ -382,7 +395,7 @@ def _gap_bars(ax, gaps: pd.DataFrame, keys: Sequence) -> None:
             100 * d.to_numpy(float),
             width,
             color=_color(key, keys.index(key)),
-            label=NAMES.get(key, str(key)),
+            label=display_name(key),
         )
         ax.bar_label(bars, fmt="%.0f%%", fontsize=7)
         zero = np.isclose(d.to_numpy(float), 0.0)  # a zero gap has no bar: mark it on the axis instead
@@ -512,9 +525,7 @@ def anytime(df: pd.DataFrame) -> Figure:
             m = d[d["method"] == key].sort_values("time")
             if m.empty:
                 continue
-            ax.step(
-                m["time"], m["cost"], where="post", color=_color(key, i), lw=1.8, label=NAMES.get(key, key)
-            )
+            ax.step(m["time"], m["cost"], where="post", color=_color(key, i), lw=1.8, label=display_name(key))
             ax.plot(
                 m["time"].iloc[-1:],
                 m["cost"].iloc[-1:],

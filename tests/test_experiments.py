@@ -276,3 +276,32 @@ def test_bad_arguments_are_refused_before_any_work(monkeypatch, call, param):
     monkeypatch.setattr(ex, "_guarded", no_work)
     with pytest.raises(InputError, match=param):
         call()
+
+
+def test_without_a_time_limit_the_gtsp_rows_are_work_limited_only():
+    """No gtsp_time_limit: no time-limited GTSP row; PyVRP runs once per iteration budget, labelled with
+    it, and answers no better than exact; the same rows again on a second run."""
+    kw = dict(gtsp_time_limit=None, lkh_trials=(5,), pyvrp_iterations=(40, 80), progress=False)
+    df = ex.comparison_benchmark((5,), ("gtsp_lkh", "gtsp_pyvrp", "exact"), **kw)
+    assert df.method.tolist() == ["gtsp_lkh5", "gtsp_pyvrp40", "gtsp_pyvrp80", "exact"]
+    assert df.solved.all() and (df.gap > -1e-9).all()
+    again = ex.comparison_benchmark((5,), ("gtsp_lkh", "gtsp_pyvrp", "exact"), **kw)
+    assert again.cspace_cost.tolist() == df.cspace_cost.tolist()
+
+
+_STARTED: list = []
+
+
+def _record(n, divisor=1):
+    _STARTED.append((n, divisor))
+    return {"n": n, "divisor": divisor}
+
+
+def test_run_cases_starts_the_largest_cases_first():
+    """Cases start in decreasing n × divisor (the long ones first, so none is left alone at the end); the
+    rows still come back in case order."""
+    _STARTED.clear()
+    cases = [{"n": n, "divisor": d} for n, d in ((5, 1), (50, 1), (5, 12), (20, 2))]
+    df = ex.run_cases(_record, cases, progress=False)
+    assert _STARTED == [(5, 12), (50, 1), (20, 2), (5, 1)]
+    assert list(zip(df.n, df.divisor)) == [(c["n"], c["divisor"]) for c in cases]

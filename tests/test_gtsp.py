@@ -276,3 +276,18 @@ def test_lkh_time_limit_before_a_first_tour_is_no_answer(monkeypatch):
     monkeypatch.setattr(lkh, "run_in_child", lambda *a, **k: out)
     with pytest.raises(SolverError, match="invalid tour of 0 nodes"):
         solve_gtsp(layers, home, cost, "lkh", time_limit=30.0)
+
+
+def test_pyvrp_integer_effort_is_an_iteration_budget():
+    """An int effort runs PyVRP for exactly that many iterations with no time limit: the same tour on
+    every run for a seed (a work budget), and more iterations never end on a worse tour."""
+    layers, home = instance(14, 9)
+    a = solve_gtsp(layers, home, cost, "pyvrp", time_limit=math.inf, effort=60, seed=2)
+    b = solve_gtsp(layers, home, cost, "pyvrp", time_limit=math.inf, effort=60, seed=2)
+    more = solve_gtsp(layers, home, cost, "pyvrp", time_limit=math.inf, effort=600, seed=2)
+    for r in (a, b, more):
+        check_gtsp_answer(r, layers)
+        assert not r.stopped_by_limit
+    assert a.info["iterations"] == 60 and more.info["iterations"] == 600
+    assert np.array_equal(a.order, b.order) and np.array_equal(a.choice, b.choice)
+    assert more.cost <= a.cost + 1e-12

@@ -345,3 +345,14 @@ def test_anytime_figure_steps_through_each_methods_improvements():
     lines = {ln.get_label(): ln for ln in ax.get_lines() if not ln.get_label().startswith("_")}
     assert set(lines) == {"RoboTSP+", "GTSP (PyVRP)"}
     np.testing.assert_allclose(lines["RoboTSP+"].get_ydata(), [9.0, 7.0])
+
+
+def test_work_limited_variants_are_named_by_their_budget():
+    """A work-limited row's label names its budget and takes its solver's colour; registry members keep
+    their display names; an unknown label is shown as it is."""
+    assert plots.display_name("gtsp_lkh100") == "GTSP (LKH, 100 trials)"
+    assert plots.display_name("gtsp_glkh500") == "GTSP (GLKH, 500 trials)"
+    assert plots.display_name("gtsp_pyvrp5000") == "GTSP (PyVRP, 5000 iterations)"
+    assert plots.display_name("robotsp") == "RoboTSP"
+    assert plots.display_name("robotsp7") == "robotsp7"
+    assert plots._color("gtsp_pyvrp5000", 0) == plots.COLORS["gtsp_pyvrp"]

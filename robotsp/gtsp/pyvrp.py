@@ -11,7 +11,8 @@ import numpy as np
 from ..errors import InputError
 from .base import GTSPAnswer, GTSPInstance, effort_level, finite_costs
 
-#: effort level -> iterations without improvement before stopping (None: run to the time limit).
+#: effort level -> iterations without improvement before stopping (None: run to the time limit); a positive
+#: int effort is a work budget instead: exactly that many iterations, the same answer on any machine.
 PYVRP_EFFORT: dict[str, int | None] = {"low": 2_000, "medium": 20_000, "high": None}
 # PyVRP sums int64 distances; the largest finite edge is scaled to this many units.
 _PYVRP_RESOLUTION = 10**6
@@ -25,14 +26,15 @@ class PyVRP:
 
     def solve(self, instance: GTSPInstance, *, time_limit, seed, effort, progress) -> GTSPAnswer:
         from pyvrp import Client, ClientGroup, Depot, Location, ProblemData, VehicleType, solve
-        from pyvrp.stop import MaxRuntime, MultipleCriteria, NoImprovement
+        from pyvrp.stop import MaxIterations, MaxRuntime, MultipleCriteria, NoImprovement
 
         t0 = time.monotonic()
         D, cluster = instance.D, instance.cluster
         N, K = len(cluster), int(cluster.max()) + 1
         level = effort_level(effort, PYVRP_EFFORT)
-        no_improve = level if isinstance(level, int) else PYVRP_EFFORT[level]
-        if no_improve is None and not math.isfinite(time_limit):
+        iterations = level if isinstance(level, int) else None
+        no_improve = None if iterations is not None else PYVRP_EFFORT[str(level)]
+        if iterations is None and no_improve is None and not math.isfinite(time_limit):
             raise InputError("pyvrp effort 'high' runs until the time limit, so it needs a finite time_limit")
 
         # Integer distances: the largest finite edge becomes _PYVRP_RESOLUTION units.
@@ -51,14 +53,18 @@ class PyVRP:
         )
         del Dint
         remaining = max(0.01, time_limit - (time.monotonic() - t0))
-        stop = MaxRuntime(remaining)
+        criteria = [MaxRuntime(remaining)] if math.isfinite(remaining) else []
+        if iterations is not None:
+            criteria.append(MaxIterations(iterations))
         if no_improve is not None:
-            stop = MultipleCriteria([stop, NoImprovement(no_improve)])
+            criteria.append(NoImprovement(no_improve))
+        stop = criteria[0] if len(criteria) == 1 else MultipleCriteria(criteria)
         res = solve(data, stop, seed=seed, collect_stats=True, display=progress)
         best = res.best
         info = {
             "effort": level,
             "no_improvement": no_improve,
+            "max_iterations": iterations,
             "scale": float(scale),
             "infinite_edges": n_inf,
             "iterations": int(res.num_iterations),
@@ -67,7 +73,7 @@ class PyVRP:
             "scale_note": "PyVRP distance = round(cost * scale)",
             "anytime": _anytime(res.stats, scale, time.monotonic() - t0 - res.runtime),
         }
-        stopped = res.runtime >= 0.99 * remaining
+        stopped = math.isfinite(remaining) and res.runtime >= 0.99 * remaining
         if not best.is_feasible() or best.num_missing_groups() > 0:
             info["infeasible"] = True
             return GTSPAnswer(None, stopped_by_limit=stopped, info=info)

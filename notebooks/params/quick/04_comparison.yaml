@@ -1,6 +1,6 @@
 sizes: [8, 25, 50]
-gtsp_time_limit: 5.0
 exact_max_targets: 8
-lkh_efforts: [low, medium]
+lkh_trials: [100]
+pyvrp_iterations: [1000]
 anytime_sizes: [25]
 anytime_time_limit: 5.0
