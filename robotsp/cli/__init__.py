@@ -1,0 +1,117 @@
+"""Command line: ``robotsp solve`` (the whole pipeline) and ``robotsp tsp`` (Step 1 alone), a short summary on
+stdout and the JSON where asked (``--out FILE``, ``--out -``); ``robotsp viz`` (a saved solution as a static
+page and a still); ``robotsp check`` (an independent verdict on a solution and its trajectory); ``robotsp
+pairs`` (the link pairs left unchecked, as an SRDF). Each subcommand is a module of this package with its
+parser and its ``cmd_*``. The cell is ``--cell`` (a file or a shipped cell), else the default cell with the
+arm of the robot options.
+
+Exit codes: 0 = a complete answer; 1 = incomplete (legs not planned, a method stopped without an answer,
+an output that could not be made, out of memory) unless ``--allow-incomplete``; 2 = bad input; 130 =
+interrupted (Ctrl-C). Every failure prints one line on stderr.
+
+Outputs (``--out``, ``--trajectory``, ``--html``, ``--png``) must be non-empty paths, none the same file as
+an input or as another output (symlinks followed); an output that is a symlink is written through (the
+file it points to is replaced); files get the user's umask."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from ..errors import InputError, RobotspError, shown
+from .check import add_check_parser, cmd_check
+from .common import (
+    EXIT_BAD_INPUT,
+    EXIT_COMPLETE,
+    EXIT_INCOMPLETE,
+    EXIT_INTERRUPTED,
+    MAX_DT,
+    MAX_FPS,
+    MIN_DT,
+    _Parser,
+    _robot_list,
+    check_options,
+)
+from .pairs import add_pairs_parser, cmd_pairs
+from .solve import STEP3_STAGES, _method_options, add_solve_parser, cmd_solve, solve_summary
+from .tsp import add_tsp_parser, cmd_tsp
+from .viz import add_viz_parser, cmd_viz
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``robotsp`` parser: one subcommand a module, each run by its ``cmd_*`` of this package."""
+    p = _Parser(
+        prog="robotsp", description="RoboTSP: robotic task sequencing (order + configurations + motion)."
+    )
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    add_solve_parser(sub).set_defaults(func=cmd_solve)
+    add_tsp_parser(sub).set_defaults(func=cmd_tsp)
+    add_viz_parser(sub).set_defaults(func=cmd_viz)
+    add_check_parser(sub).set_defaults(func=cmd_check)
+    add_pairs_parser(sub).set_defaults(func=cmd_pairs)
+    return p
+
+
+def main(argv=None) -> int:
+    try:
+        return _run(argv)
+    except KeyboardInterrupt:
+        print("robotsp: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        return EXIT_COMPLETE
+    except RecursionError:
+        print("robotsp: error: an input is nested too deeply to read", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OverflowError as e:
+        print(f"robotsp: error: a number of the input is too large: {shown(str(e))}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except MemoryError:
+        print(
+            "robotsp: error: out of memory; try a coarser --step-size, --dt or fewer targets", file=sys.stderr
+        )
+        return EXIT_INCOMPLETE
+
+
+def _run(argv) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if getattr(args, "robot", None) == "help":
+        sys.stdout.write(_robot_list())
+        return EXIT_COMPLETE
+    try:
+        check_options(args)
+        with np.errstate(all="ignore"):  # a numeric fault ends in one InputError line, not warnings around it
+            return args.func(args)
+    except RobotspError as e:
+        print(f"robotsp: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT if isinstance(e, InputError) else EXIT_INCOMPLETE
+    except BrokenPipeError:
+        return EXIT_COMPLETE
+    except OSError as e:
+        print(f"robotsp: error: {e.strerror or e}: {e.filename or ''}".rstrip(": "), file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+__all__ = [
+    "EXIT_BAD_INPUT",
+    "EXIT_COMPLETE",
+    "EXIT_INCOMPLETE",
+    "EXIT_INTERRUPTED",
+    "MAX_DT",
+    "MAX_FPS",
+    "MIN_DT",
+    "STEP3_STAGES",
+    "_method_options",
+    "build_parser",
+    "check_options",
+    "cmd_check",
+    "cmd_pairs",
+    "cmd_solve",
+    "cmd_tsp",
+    "cmd_viz",
+    "main",
+    "solve_summary",
+]

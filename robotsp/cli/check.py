@@ -1,0 +1,41 @@
+"""``robotsp check``: an independent verdict on a saved solution and its trajectory."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .common import EXIT_COMPLETE, EXIT_INCOMPLETE, _add_robot_options, _cell
+
+
+def add_check_parser(sub) -> argparse.ArgumentParser:
+    """The ``check`` subcommand: the saved solution, its trajectory, the arm it was made for."""
+    c = sub.add_parser(
+        "check",
+        help="an independent verdict on a solution and its trajectory (collisions, limits, targets, time)",
+        description="Check every sample of a trajectory with a collision model of its own (python-fcl "
+        "over the meshes): no collision, joint positions, velocities and accelerations within limits, every "
+        "target reached in order, the stated execution time. Exit 0 = pass, 1 = a violation, 2 = bad input.",
+    )
+    c.add_argument("solution", metavar="SOLUTION.json", help="the solution (robotsp solve --out)")
+    c.add_argument("trajectory", metavar="TRAJECTORY.csv", help="its trajectory (robotsp solve --trajectory)")
+    _add_robot_options(c, "the arm the solution was made for")
+    return c
+
+
+def cmd_check(args) -> int:
+    from ..check import check, read_solution, read_trajectory
+
+    solution = read_solution(args.solution)
+    samples = read_trajectory(args.trajectory)
+    cell = _cell(args)
+    report = check(solution, samples, cell, name=args.solution)
+    sys.stdout.write(report.text())
+    if report.passed:
+        return EXIT_COMPLETE
+    v = report.violations[0]
+    print(
+        f"robotsp: check failed: {len(report.violations)} violation(s); first: {v.kind.value}: {v.message}",
+        file=sys.stderr,
+    )
+    return EXIT_INCOMPLETE
