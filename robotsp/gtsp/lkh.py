@@ -81,8 +81,6 @@ class LKH:
     display_name = "LKH"
 
     def solve(self, instance: GTSPInstance, *, time_limit, seed, effort, progress) -> GTSPAnswer:
-        from tqdm.auto import tqdm
-
         t0 = time.monotonic()
         D, cluster = instance.D, instance.cluster
         deadline = t0 + time_limit if math.isfinite(time_limit) else None
@@ -91,17 +89,7 @@ class LKH:
         runs, trials = (
             (1, level) if isinstance(level, int) else (LKH_EFFORT[level][0], LKH_EFFORT[level][1](N, K))
         )
-
-        # Scale to integers: s * (2M + max D) <= 2^27, M bounded by sum of per-cluster max outgoing arcs.
-        Df, n_inf = finite_costs(D)
-        denom = 2.0 * noon_bean_bound(Df, cluster) + Df.max()
-        scale = (_LKH_INT_BUDGET - 4 * K - 8) / denom if denom > 0 else 1.0
-        A, big_M = noon_bean(np.rint(Df * scale).astype(np.int64), cluster)
-        if A.max() >= 2**28:
-            raise SolverError(
-                f"LKH: the Noon-Bean ATSP's largest arc {A.max()} overflows LKH's integer range"
-            )
-
+        A, big_M, scale, n_inf = _integer_atsp(D, cluster, K)
         params = (
             f"PROBLEM_FILE = :stdin:\nRUNS = {runs}\nMAX_TRIALS = {trials}\nSEED = {seed + 1}\n"
             f"PRECISION = 1\nTRACE_LEVEL = 1\n"
@@ -119,21 +107,7 @@ class LKH:
         if deadline is not None and time.monotonic() >= deadline:  # out of time before LKH could start
             info.update(killed=False, not_started=True)
             return GTSPAnswer(None, stopped_by_limit=True, info=info)
-        with tqdm(
-            total=round(time_limit, 1) if deadline else None,
-            unit="s",
-            desc="lkh",
-            disable=not progress,
-            leave=False,
-        ) as bar:
-
-            def tick(elapsed: float) -> None:
-                bar.n = round(elapsed, 1)
-                bar.refresh()
-
-            outcome = run_in_child(
-                _lkh_child, (A, params, deadline), deadline=deadline, capture_stdout=True, on_tick=tick
-            )
+        outcome = _run_lkh(A, params, deadline, time_limit, progress)
         del A
         info["killed"] = outcome.status is ChildStatus.KILLED
         if outcome.status is ChildStatus.KILLED:
@@ -150,14 +124,54 @@ class LKH:
             lkh_time_limit_hit="Time limit exceeded" in outcome.stdout,
             lkh_preprocessing_time=float(pre.group(1)) if pre else None,
         )
-        tour = np.asarray(tour, dtype=np.int64) - 1  # LKH tours are 1-based
-        if len(tour) == 0 and info["lkh_time_limit_hit"]:  # its time limit struck before a first tour
-            return GTSPAnswer(None, stopped_by_limit=True, info=info)
-        if len(tour) != N or np.any(np.sort(tour) != np.arange(N)):
-            raise SolverError(f"LKH (elkai) returned an invalid tour of {len(tour)} nodes for {N}")
-        proper = is_proper_noon_bean(tour, cluster)
-        nodes = atsp_to_gtsp_tour(tour, cluster)
-        if not proper:  # repair: keep the cluster order, re-choose configurations optimally (Step 2's DP)
-            nodes = best_nodes_for_order(instance, cluster[nodes[1:]] - 1)
-        info["repaired"] = not proper
-        return GTSPAnswer(nodes, stopped_by_limit=bool(info["lkh_time_limit_hit"]), info=info)
+        return _answer(instance, np.asarray(tour, dtype=np.int64) - 1, info)  # LKH tours are 1-based
+
+
+def _integer_atsp(D: np.ndarray, cluster: np.ndarray, K: int) -> tuple[np.ndarray, float | int, float, int]:
+    """The Noon–Bean ATSP of the GTSP in integers LKH can hold: (arcs, M, the cost scale, the number of
+    infinite costs made finite). Scaled so that s * (2M + max D) <= 2^27, M bounded by the sum of the
+    per-cluster largest outgoing arcs."""
+    Df, n_inf = finite_costs(D)
+    denom = 2.0 * noon_bean_bound(Df, cluster) + Df.max()
+    scale = (_LKH_INT_BUDGET - 4 * K - 8) / denom if denom > 0 else 1.0
+    A, big_M = noon_bean(np.rint(Df * scale).astype(np.int64), cluster)
+    if A.max() >= 2**28:
+        raise SolverError(f"LKH: the Noon-Bean ATSP's largest arc {A.max()} overflows LKH's integer range")
+    return A, big_M, scale, n_inf
+
+
+def _run_lkh(A: np.ndarray, params: str, deadline: float | None, time_limit: float, progress: bool):
+    """LKH in a child process killed at ``deadline``, its trace captured, with a progress bar of the time."""
+    from tqdm.auto import tqdm
+
+    with tqdm(
+        total=round(time_limit, 1) if deadline else None,
+        unit="s",
+        desc="lkh",
+        disable=not progress,
+        leave=False,
+    ) as bar:
+
+        def tick(elapsed: float) -> None:
+            bar.n = round(elapsed, 1)
+            bar.refresh()
+
+        return run_in_child(
+            _lkh_child, (A, params, deadline), deadline=deadline, capture_stdout=True, on_tick=tick
+        )
+
+
+def _answer(instance: GTSPInstance, tour: np.ndarray, info: dict) -> GTSPAnswer:
+    """The GTSP answer of LKH's (0-based) ATSP tour; an improper Noon–Bean tour keeps its cluster order and
+    gets its configurations re-chosen optimally (Step 2's DP)."""
+    N, cluster = len(instance.cluster), instance.cluster
+    if len(tour) == 0 and info["lkh_time_limit_hit"]:  # its time limit struck before a first tour
+        return GTSPAnswer(None, stopped_by_limit=True, info=info)
+    if len(tour) != N or np.any(np.sort(tour) != np.arange(N)):
+        raise SolverError(f"LKH (elkai) returned an invalid tour of {len(tour)} nodes for {N}")
+    proper = is_proper_noon_bean(tour, cluster)
+    nodes = atsp_to_gtsp_tour(tour, cluster)
+    if not proper:
+        nodes = best_nodes_for_order(instance, cluster[nodes[1:]] - 1)
+    info["repaired"] = not proper
+    return GTSPAnswer(nodes, stopped_by_limit=bool(info["lkh_time_limit_hit"]), info=info)
