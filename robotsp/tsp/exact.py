@@ -85,7 +85,7 @@ def _tour_from_edges(n, ei, ej, chosen) -> np.ndarray:
 
 def _exact(d, start, time_limit, seed):
     """Proven-optimal TSP: SCIP on degree-2 edge variables; subtours cut lazily by a constraint handler."""
-    from pyscipopt import SCIP_PARAMSETTING, SCIP_RESULT, Conshdlr, Model, quicksum
+    from pyscipopt import SCIP_PARAMSETTING, Model, quicksum
 
     t_wall = time.perf_counter()
     n = len(d)
@@ -103,6 +103,34 @@ def _exact(d, start, time_limit, seed):
         incident[b].append(e)
     for v in range(n):
         model.addCons(quicksum(x[e] for e in incident[v]) == 2)
+    _add_subtour_elimination(model, n, ei, ej, x)
+
+    sol = model.createSol()
+    for e in _tour_edges(warm, n):
+        model.setSolVal(sol, x[e], 1.0)
+    model.addSol(sol)
+    if time_limit is not None:
+        model.setParam("limits/time", max(time_limit - (time.perf_counter() - t_wall), 1e-3))
+    model.optimize()
+
+    tour = warm
+    if model.getNSols() > 0:  # a limit hit before SCIP took the warm start leaves no solution
+        best = model.getBestSol()
+        xv = np.array([model.getSolVal(best, v) for v in x])
+        tour = _tour_from_edges(n, ei, ej, xv > 0.5)
+    cost = tour_cost(d, tour)
+    optimal = model.getStatus() == "optimal"
+    trivial = (
+        0.5 * np.sort(d + np.diag(np.full(n, np.inf)), axis=1)[:, :2].sum()
+    )  # two cheapest edges per node
+    bound = model.getDualbound() if model.getNSols() > 0 else trivial
+    return tour, optimal, float(min(max(bound, trivial), cost))
+
+
+def _add_subtour_elimination(model, n, ei, ej, x) -> None:
+    """Give ``model`` (edge variables ``x`` of the edges ``ei``-``ej`` of ``n`` nodes) a constraint handler
+    that separates subtour cuts on LP solutions and refuses any integer solution that is not one tour."""
+    from pyscipopt import SCIP_RESULT, Conshdlr
 
     class Subtour(Conshdlr):
         """Lazy subtour elimination x(E(S)) <= |S| - 1, separated on LP solutions."""
@@ -162,27 +190,6 @@ def _exact(d, start, time_limit, seed):
         sepafreq=1,
     )
     model.addPyCons(model.createCons(hdlr, "subtour", propagate=False))
-
-    sol = model.createSol()
-    for e in _tour_edges(warm, n):
-        model.setSolVal(sol, x[e], 1.0)
-    model.addSol(sol)
-    if time_limit is not None:
-        model.setParam("limits/time", max(time_limit - (time.perf_counter() - t_wall), 1e-3))
-    model.optimize()
-
-    tour = warm
-    if model.getNSols() > 0:  # a limit hit before SCIP took the warm start leaves no solution
-        best = model.getBestSol()
-        xv = np.array([model.getSolVal(best, v) for v in x])
-        tour = _tour_from_edges(n, ei, ej, xv > 0.5)
-    cost = tour_cost(d, tour)
-    optimal = model.getStatus() == "optimal"
-    trivial = (
-        0.5 * np.sort(d + np.diag(np.full(n, np.inf)), axis=1)[:, :2].sum()
-    )  # two cheapest edges per node
-    bound = model.getDualbound() if model.getNSols() > 0 else trivial
-    return tour, optimal, float(min(max(bound, trivial), cost))
 
 
 def _tour_edges(tour, n):
