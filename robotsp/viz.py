@@ -26,7 +26,7 @@ from meshcat.animation import Animation, AnimationClip, AnimationTrack
 
 from .errors import InputError, RobotspError
 from .meshcat_offline import offline_visualizer
-from .robot import TOOL_PREFIX
+from .robot_model import OBSTACLE_PREFIX, TOOL_PREFIX
 from .transforms import translation
 
 ROBOT_COLOR = 0xFF7F0E  # the arm: a saturated orange found nowhere else in the scene (for screenshot tests)
@@ -41,7 +41,6 @@ UNVISITED = (0.6, 0.6, 0.6)
 BACKGROUND = (1.0, 1.0, 1.0)
 MARKER_RADIUS = 0.007
 STAND_IN_SPEED = 0.5  # the stand-in motion moves at this fraction of the velocity limits
-OBSTACLE_PREFIX = "obstacle:"  # collision geometries of the scene, on the universe joint (see robotsp.robot)
 
 
 # --------------------------------------------------------------------------- data for the scene

@@ -16,7 +16,7 @@ from robotsp.cell import load_cell
 from robotsp.cli import EXIT_BAD_INPUT, EXIT_COMPLETE, main
 from robotsp.collision_pairs import Reason, read_srdf_pairs
 from robotsp.errors import InputError
-from robotsp.robot import OBSTACLE_PREFIX
+from robotsp.robot_model import OBSTACLE_PREFIX
 from robotsp.urdf import expand_xacro, load_urdf
 
 
