@@ -1,7 +1,7 @@
 """The package's seams: each pluggable kind is one Protocol plus one explicit list in its own module whose
 members carry their display names, no module imports one that imports it back, importing robotsp has no
-side effects and loads only what is used, the CLI forwards every method option, and every registered robot
-loads with an IK that its forward kinematics confirms."""
+side effects and loads only what is used, the CLI forwards every method option, every registered robot
+loads with an IK that its forward kinematics confirms, and modules and functions stay short enough to read."""
 
 import ast
 import subprocess
@@ -81,6 +81,63 @@ def test_no_module_imports_one_that_imports_it_back():
     for m in sorted(graph):
         if m not in state:
             visit(m, [m])
+
+
+#: the longest a module of robotsp/ and a function outside a numba kernel may be, in lines
+MAX_MODULE_LINES, MAX_FUNCTION_LINES = 600, 80
+
+
+def _is_numba_kernel(node: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
+    """Decorated by numba's ``jit`` or ``njit`` (bare or called, by name or as ``numba.njit``, or the alias
+    ``jit`` of robotsp/gtsp/search/tour.py): a kernel is one body for the compiler, left whole."""
+    for d in node.decorator_list:
+        f = d.func if isinstance(d, ast.Call) else d
+        if (f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", None)) in ("jit", "njit"):
+            return True
+    return False
+
+
+def _too_long(root: Path) -> list[str]:
+    """Each module under ``root`` over MAX_MODULE_LINES lines and each function (methods and nested ones
+    included, numba kernels aside) over MAX_FUNCTION_LINES, from its ``def`` line to its last line."""
+    found = []
+    for path in sorted(root.rglob("*.py")):
+        text, name = path.read_text(), path.relative_to(root.parent)
+        if (n := len(text.splitlines())) > MAX_MODULE_LINES:
+            found.append(f"{name}: {n} lines")
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and not _is_numba_kernel(node):
+                n = node.end_lineno - node.lineno + 1
+                if n > MAX_FUNCTION_LINES:
+                    found.append(f"{name}:{node.lineno} {node.name}: {n} lines")
+    return found
+
+
+def test_modules_and_functions_stay_short():
+    """No module of robotsp/ is over 600 lines and no function outside a numba kernel over 80."""
+    assert _too_long(PACKAGE) == []
+
+
+def _function(name: str, lines: int, indent: str = "") -> str:
+    """Source of a function ``lines`` long, from its def line to its last."""
+    return f"{indent}def {name}():\n" + "".join(f"{indent}    x{i} = {i}\n" for i in range(lines - 1))
+
+
+def test_the_length_check_finds_what_is_too_long(tmp_path):
+    """The check reports a module of 601 lines, a function and a method of 81, and passes over a function of
+    80 and numba kernels of 81."""
+    pkg = tmp_path / "pkg"
+    pkg.mkdir()
+    over = MAX_FUNCTION_LINES + 1
+    kernels = f"@numba.njit(cache=True)\n{_function('kernel', over)}\n@jit\n{_function('k', over)}"
+    (pkg / "short.py").write_text(f"{kernels}\n{_function('fine', MAX_FUNCTION_LINES)}")
+    (pkg / "long.py").write_text(f"{_function('f', over)}\nclass C:\n{_function('m', over, '    ')}")
+    (pkg / "big.py").write_text("x = 1\n" * (MAX_MODULE_LINES + 1))
+    assert _too_long(pkg) == [
+        f"pkg/big.py: {MAX_MODULE_LINES + 1} lines",
+        f"pkg/long.py:1 f: {over} lines",
+        f"pkg/long.py:{over + 3} m: {over} lines",
+    ]
 
 
 @pytest.mark.parametrize("attr", list(REGISTRIES))
