@@ -14,7 +14,7 @@ if TYPE_CHECKING:
     from .cell import Cell, default_cell, load_cell
     from .errors import InputError, PlanningError, RobotspError, SolverError, UnreachableError
     from .execution import execute
-    from .ik import Layers, compute_layers
+    from .layers import Layers, compute_layers
     from .methods import METHODS, solve
     from .metrics import METRICS, pairwise_cost
     from .problem import Problem, make_problem
@@ -39,8 +39,8 @@ _WHERE = {
     "SolverError": "errors",
     "UnreachableError": "errors",
     "execute": "execution",
-    "Layers": "ik",
-    "compute_layers": "ik",
+    "Layers": "layers",
+    "compute_layers": "layers",
     "METHODS": "methods",
     "solve": "methods",
     "METRICS": "metrics",

@@ -26,7 +26,7 @@ import yaml
 
 from .errors import InputError, shown
 from .files import read_text
-from .ik import sweep_frames
+from .layers import sweep_frames
 from .paths import data_dir
 from .robot import CONTACT_MARGIN, Robot, assemble, load_robot
 from .robots import DEFAULT_ROBOT, ROBOTS, urdf_description

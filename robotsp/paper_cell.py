@@ -133,7 +133,7 @@ def reference_angle(direction, tcp: np.ndarray) -> float:
     """The free-DoF angle (about the approach axis, our convention) at which our tool frame for a ray along
     ``direction`` equals OpenRAVE's angle 0: the rotation taking z onto the ray by the shortest arc (how the
     authors' tools turn a ray into a pose), turned by nothing."""
-    from .ik import target_frames
+    from .layers import target_frames
 
     d = np.asarray(direction, dtype=float)
     d = d / np.linalg.norm(d)

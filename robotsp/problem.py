@@ -10,7 +10,7 @@ from functools import cached_property
 import numpy as np
 
 from .cell import Cell, default_cell
-from .ik import Layers, compute_layers
+from .layers import Layers, compute_layers
 from .metrics import METRICS, leg_costs, pairwise_cost
 from .robot import Robot
 from .solution import Solution

@@ -86,7 +86,7 @@ def _pairs(robot, worker, Q) -> tuple[str, ...]:
 def diagnose(tasks, robot, indices, candidates, worker=None) -> tuple[Diagnosis, ...]:
     """The diagnosis of each target of ``tasks`` whose task-file index is in ``indices`` (the first
     MAX_DIAGNOSED of them); ``candidates(tasks)`` gives every IK solution (n, k, b, dof) of each swept pose
-    of each target, NaN where there is none (``robotsp.ik.candidates``)."""
+    of each target, NaN where there is none (``robotsp.layers.candidates``)."""
     row_of = {int(i): r for r, i in enumerate(tasks.indices)}
     rows = np.array([row_of[int(i)] for i in indices if int(i) in row_of][:MAX_DIAGNOSED], dtype=int)
     if not len(rows):

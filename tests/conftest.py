@@ -5,7 +5,7 @@ headless Chromium for the browser tests."""
 import numpy as np
 import pytest
 
-from robotsp.ik import compute_layers
+from robotsp.layers import compute_layers
 from robotsp.problem import make_problem
 from robotsp.robot import load_robot
 from robotsp.scene import default_scene

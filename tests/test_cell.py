@@ -21,7 +21,7 @@ from robotsp.check import FclModel, check
 from robotsp.cli import EXIT_BAD_INPUT, main
 from robotsp.errors import InputError
 from robotsp.execution import execute
-from robotsp.ik import compute_layers, free_dof_angles, sweep_frames, target_frames
+from robotsp.layers import compute_layers, free_dof_angles, sweep_frames, target_frames
 from robotsp.planning import PathKind, densify
 from robotsp.robot import load_robot
 from robotsp.scene import default_scene

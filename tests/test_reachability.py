@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from robotsp.errors import UnreachableError
-from robotsp.ik import candidates, compute_layers
+from robotsp.layers import candidates, compute_layers
 from robotsp.reachability import Reason, diagnose, task_lines
 from robotsp.robot import Robot, colliding_pairs
 from robotsp.tasks import Tasks, load_tasks

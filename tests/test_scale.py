@@ -4,14 +4,14 @@ unreachable targets the same way, and Step 1 and Step 2 run on synthetic grids."
 import numpy as np
 import pytest
 
-import robotsp.ik as ik
+import robotsp.layers as layers_module
 from robotsp import Tasks, UnreachableError, compute_layers, make_problem, solve
 from robotsp.grid import grid_shape, grid_tasks
 
 
 def test_batched_layers_equal_one_batch(panel, ur5, layers, monkeypatch):
     """With batches of 50 targets the 245 holes' layers are identical to the single batch's."""
-    monkeypatch.setattr(ik, "CHUNK", 50)
+    monkeypatch.setattr(layers_module, "CHUNK", 50)
     batched = compute_layers(panel, ur5, np.pi / 4, progress=False)
     for attr in ("configs", "offsets", "angle", "branch", "targets", "rows", "skipped"):
         np.testing.assert_array_equal(getattr(batched, attr), getattr(layers, attr), err_msg=attr)
@@ -20,14 +20,14 @@ def test_batched_layers_equal_one_batch(panel, ur5, layers, monkeypatch):
 def test_batches_shrink_with_the_candidates_per_target(panel, ur5, layers, monkeypatch):
     """A fine step's many candidates per target make smaller batches: with room for 1,000 candidates (15
     UR5 targets at π/4, 8 angles × 8 solutions) per batch the layers are still the single batch's."""
-    monkeypatch.setattr(ik, "BATCH_CANDIDATES", 1000)
-    calls, real = [], ik._layers
+    monkeypatch.setattr(layers_module, "BATCH_CANDIDATES", 1000)
+    calls, real = [], layers_module._layers
 
     def counted(tasks, *args, **kw):
         calls.append(len(tasks))
         return real(tasks, *args, **kw)
 
-    monkeypatch.setattr(ik, "_layers", counted)
+    monkeypatch.setattr(layers_module, "_layers", counted)
     batched = compute_layers(panel, ur5, np.pi / 4, progress=False)
     assert max(calls) == 15 and sum(calls) == len(panel)
     np.testing.assert_array_equal(batched.configs, layers.configs)
@@ -36,7 +36,7 @@ def test_batches_shrink_with_the_candidates_per_target(panel, ur5, layers, monke
 def test_batched_unreachable_targets_are_named(ur5, monkeypatch):
     """In batches, unreachable targets are reported by task-file row like in one batch, and skipped on
     request with the layer rows pointing at the kept targets."""
-    monkeypatch.setattr(ik, "CHUNK", 2)
+    monkeypatch.setattr(layers_module, "CHUNK", 2)
     t = Tasks([[0.57, 0.0, 0.45], [3.0, 0.0, 0.4], [3.0, 1.0, 0.4], [0.57, 0.05, 0.45], [0.57, 0.1, 0.45]],
               [[1, 0, 0]] * 5)  # fmt: skip
     with pytest.raises(UnreachableError, match=r"target 1 out of reach; target 2 out of reach") as e:

@@ -8,7 +8,7 @@ import numpy as np
 from robotsp import paper
 from robotsp.cell import default_cell
 from robotsp.experiments import subset
-from robotsp.ik import compute_layers
+from robotsp.layers import compute_layers
 from robotsp.paper import DIVISORS, HOME_NODES, SIZES, step_label
 from robotsp.results import relative_gap
 from robotsp.robots import DEFAULT_ROBOT

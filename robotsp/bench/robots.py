@@ -12,7 +12,7 @@ import numpy as np
 from robotsp.bench.published import published_ur5
 from robotsp.cell import load_cell
 from robotsp.execution import execute
-from robotsp.ik import compute_layers
+from robotsp.layers import compute_layers
 from robotsp.methods import solve
 from robotsp.problem import make_problem
 from robotsp.robot import load_robot

@@ -258,7 +258,7 @@ def _report(sol, args, tasks, robot) -> int:
             else f"no trajectory written to {args.trajectory}"
         )
     if sol.skipped:
-        from ..ik import candidates
+        from ..layers import candidates
         from ..reachability import describe
 
         step = np.radians(args.step_size)

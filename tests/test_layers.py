@@ -8,7 +8,7 @@ from ur_closed_form import UR_DH, fk_tool0, ik_tool0
 
 from robotsp.check import FclModel
 from robotsp.errors import InputError, UnreachableError
-from robotsp.ik import compute_layers, free_dof_angles, target_frames
+from robotsp.layers import compute_layers, free_dof_angles, target_frames
 from robotsp.robot import load_robot
 from robotsp.tasks import Tasks
 
