@@ -12,6 +12,7 @@ from ._version import __version__
 
 if TYPE_CHECKING:
     from .cell import Cell, default_cell, load_cell
+    from .end_effectors import Tool, pistol_drill, side_drill
     from .errors import InputError, PlanningError, RobotspError, SolverError, UnreachableError
     from .execution import execute
     from .layers import Layers, compute_layers
@@ -25,7 +26,6 @@ if TYPE_CHECKING:
     from .shapes import Shape, ShapeKind
     from .solution import Leg, Solution, Status
     from .tasks import Tasks, airbus_panel, load_tasks
-    from .tools import Tool, pistol_drill, side_drill
     from .tsp import TSP_SOLVERS, Tour, solve_tsp
 
 #: where each public name lives: imported on first use, so that a command loads only what it needs
@@ -64,9 +64,9 @@ _WHERE = {
     "Tasks": "tasks",
     "airbus_panel": "tasks",
     "load_tasks": "tasks",
-    "Tool": "tools",
-    "pistol_drill": "tools",
-    "side_drill": "tools",
+    "Tool": "end_effectors",
+    "pistol_drill": "end_effectors",
+    "side_drill": "end_effectors",
     "TSP_SOLVERS": "tsp",
     "Tour": "tsp",
     "solve_tsp": "tsp",

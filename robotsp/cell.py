@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from .end_effectors import Tool, pistol_drill, side_drill
 from .errors import InputError, shown
 from .files import read_text
 from .layers import sweep_frames
@@ -32,7 +33,6 @@ from .robot import CONTACT_MARGIN, Robot, assemble, load_robot
 from .robots import DEFAULT_ROBOT, ROBOTS, urdf_description
 from .shapes import SIZE_VALUES, Shape, ShapeKind, bvh_model, mesh_arrays
 from .tasks import STANDOFF, Tasks
-from .tools import Tool, pistol_drill, side_drill
 from .validate import number
 
 #: the shipped cell used when none is given (the paper's set-up)

@@ -231,7 +231,7 @@ def cell_mapping(root: Path | None = None) -> dict:
 def makita_drill(root: Path | None = None):
     """The paper's tool as a robotsp Tool: the Makita drill, its couplings and the Ensenso camera on the
     flange, the TCP at the drill tip, angle 0 of the free DoF OpenRAVE's for the panel's holes."""
-    from .tools import Tool
+    from .end_effectors import Tool
 
     tcp = tcp_pose(root)
     _, directions = holes(root)

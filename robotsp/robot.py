@@ -13,6 +13,7 @@ import pinocchio as pin
 
 from .collision_geometry import meshes_from_files
 from .collision_pairs import DisabledPair, PairSettings, Reason
+from .end_effectors import Tool
 from .errors import InputError
 from .kinematics import AnalyticIK, joint_grid
 from .robot_model import CONTACT_MARGIN, add_tool_and_obstacles, arm_models, derived_pairs, removed_geometry
@@ -25,7 +26,6 @@ from .robots import (
     urdf_description,
 )
 from .shapes import Shape
-from .tools import Tool
 from .validate import joint_vector, number
 
 _VISUAL_MESHES = coal.CachedMeshLoader()  # visual meshes (e.g. COLLADA) are slow to parse: once per process

@@ -14,10 +14,10 @@ import numpy as np
 
 from . import paper_cell
 from .collision_pairs import PairSettings
+from .end_effectors import Tool, side_drill
 from .errors import InputError
 from .paths import data_dir, example_robot_data_share
 from .registry import Registry
-from .tools import Tool, side_drill
 from .validate import number
 
 #: The paper's experimental joint limits (its Denso VS060 runs), the default for every 6-DoF arm.

@@ -20,6 +20,7 @@ from matplotlib.colors import rgb_to_hsv
 
 from robotsp import make_problem, solve, viz
 from robotsp.cli import main
+from robotsp.end_effectors import Tool
 from robotsp.errors import InputError, RobotspError
 from robotsp.execution import execute
 from robotsp.meshcat_offline import OfflineWindow
@@ -28,7 +29,6 @@ from robotsp.robot import load_robot
 from robotsp.scene import default_scene, translation
 from robotsp.screenshot import screenshot
 from robotsp.shapes import Shape, ShapeKind
-from robotsp.tools import Tool
 
 FIRST = 6
 
