@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from .metrics import METRICS, pairwise_cost
     from .problem import Problem, make_problem
     from .robot import Robot, RobotWorker, load_robot
-    from .robots import ROBOTS, RobotDescription
+    from .robot_registry import ROBOTS, RobotDescription
     from .scene import default_scene, floor, panel_plate
     from .sequence import shortest_layered_path
     from .shapes import Shape, ShapeKind
@@ -50,8 +50,8 @@ _WHERE = {
     "Robot": "robot",
     "RobotWorker": "robot",
     "load_robot": "robot",
-    "ROBOTS": "robots",
-    "RobotDescription": "robots",
+    "ROBOTS": "robot_registry",
+    "RobotDescription": "robot_registry",
     "default_scene": "scene",
     "floor": "scene",
     "panel_plate": "scene",

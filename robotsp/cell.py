@@ -30,7 +30,7 @@ from .files import read_text
 from .layers import sweep_frames
 from .paths import data_dir
 from .robot import CONTACT_MARGIN, Robot, assemble, load_robot
-from .robots import DEFAULT_ROBOT, ROBOTS, urdf_description
+from .robot_registry import DEFAULT_ROBOT, ROBOTS, urdf_description
 from .shapes import SIZE_VALUES, Shape, ShapeKind, bvh_model, mesh_arrays
 from .tasks import STANDOFF, Tasks
 from .validate import number

@@ -29,7 +29,7 @@ from .planning import PlanBudget
 from .problem import Problem, make_problem
 from .results import frame, gap
 from .robot import Robot
-from .robots import DEFAULT_ROBOT, ROBOTS
+from .robot_registry import DEFAULT_ROBOT, ROBOTS
 from .solution import Solution
 from .step3 import Step3Options, plan_motion
 from .tasks import Tasks, airbus_panel

@@ -116,7 +116,7 @@ def _series(ax, df, key_col, x, y, *, paper: bool, order: Sequence, scale: float
 
 def ours_label(df: pd.DataFrame) -> str:
     """ "ours, <robot>" for a results table with a robot column (the robots' display names), else "ours"."""
-    from .robots import ROBOTS
+    from .robot_registry import ROBOTS
 
     if "robot" not in df or df["robot"].dropna().empty:
         return "ours"
@@ -467,7 +467,7 @@ def robots(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
 
 
 def _robot_name(name: str) -> str:
-    from .robots import ROBOTS
+    from .robot_registry import ROBOTS
 
     return ROBOTS.get(name).display_name if name in ROBOTS else str(name)
 

@@ -17,7 +17,7 @@ from .end_effectors import Tool
 from .errors import InputError
 from .kinematics import AnalyticIK, joint_grid
 from .robot_model import CONTACT_MARGIN, add_tool_and_obstacles, arm_models, derived_pairs, removed_geometry
-from .robots import (
+from .robot_registry import (
     PAPER_ACCELERATION,
     PAPER_VELOCITY,
     ROBOTS,

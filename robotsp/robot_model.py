@@ -14,7 +14,7 @@ from .collision_geometry import convex_hulls, meshes_from_files
 from .collision_pairs import DisabledPair, derive_pairs
 from .end_effectors import Tool
 from .errors import InputError
-from .robots import RobotDescription
+from .robot_registry import RobotDescription
 from .urdf import load_urdf
 
 #: collision group of the tool's shapes (checked against everything but the link it is bolted to)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from robotsp.cli import main
-from robotsp.robots import DEFAULT_ROBOT
+from robotsp.robot_registry import DEFAULT_ROBOT
 
 
 def run_cli(*args):

@@ -11,7 +11,7 @@ from scipy.spatial import ConvexHull
 from robotsp.collision_geometry import convex_hulls, meshes_from_files
 from robotsp.errors import InputError
 from robotsp.robot import load_robot
-from robotsp.robots import ROBOTS
+from robotsp.robot_registry import ROBOTS
 from robotsp.urdf import load_urdf
 
 DENSO_VS060 = ROBOTS.get("denso_vs060")

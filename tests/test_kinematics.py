@@ -11,7 +11,7 @@ from ur_closed_form import UR_DH, ik_tool0
 from robotsp.errors import InputError
 from robotsp.kinematics import AnalyticIK, joint_grid
 from robotsp.paths import example_robot_data_share
-from robotsp.robots import ROBOTS
+from robotsp.robot_registry import ROBOTS
 from robotsp.urdf import load_urdf
 
 TOL = 1e-6

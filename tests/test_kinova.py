@@ -9,7 +9,7 @@ from robotsp import solve
 from robotsp.cell import default_cell
 from robotsp.check import check, read_trajectory
 from robotsp.execution import execute
-from robotsp.robots import ROBOTS
+from robotsp.robot_registry import ROBOTS
 from robotsp.trajectory_files import csv_text, sample
 
 

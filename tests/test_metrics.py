@@ -11,7 +11,7 @@ from scipy.sparse import diags, identity, vstack
 
 from robotsp.errors import InputError
 from robotsp.metrics import METRICS, linear_move_duration, pairwise_cost, path_cost
-from robotsp.robots import PAPER_ACCELERATION, PAPER_VELOCITY
+from robotsp.robot_registry import PAPER_ACCELERATION, PAPER_VELOCITY
 
 V = np.array(PAPER_VELOCITY)
 ACC = np.array(PAPER_ACCELERATION)

@@ -11,7 +11,7 @@ import pytest
 from robotsp import paper_cell
 from robotsp.cell import load_cell
 from robotsp.paths import data_dir, project_root
-from robotsp.robots import ROBOTS
+from robotsp.robot_registry import ROBOTS
 from robotsp.shapes import ShapeKind
 from robotsp.tasks import load_tasks
 

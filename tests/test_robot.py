@@ -8,8 +8,8 @@ import trimesh
 from robotsp.errors import InputError
 from robotsp.paths import example_robot_data_share
 from robotsp.robot import load_robot
-from robotsp.robots import PAPER_ACCELERATION as ACCELERATION_LIMIT
-from robotsp.robots import PAPER_VELOCITY as VELOCITY_LIMIT
+from robotsp.robot_registry import PAPER_ACCELERATION as ACCELERATION_LIMIT
+from robotsp.robot_registry import PAPER_VELOCITY as VELOCITY_LIMIT
 from robotsp.scene import floor, panel_plate
 from robotsp.shapes import Shape
 

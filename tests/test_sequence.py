@@ -12,7 +12,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from robotsp.errors import InputError
 from robotsp.metrics import pairwise_cost, path_cost
-from robotsp.robots import PAPER_ACCELERATION, PAPER_VELOCITY
+from robotsp.robot_registry import PAPER_ACCELERATION, PAPER_VELOCITY
 from robotsp.sequence import LayeredPath, shortest_layered_path
 
 LIM = dict(

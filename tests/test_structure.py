@@ -16,7 +16,7 @@ from robotsp.gtsp import GTSP_SOLVERS
 from robotsp.methods import METHODS, option_names
 from robotsp.metrics import METRICS
 from robotsp.registry import Registry
-from robotsp.robots import ROBOTS
+from robotsp.robot_registry import ROBOTS
 from robotsp.tsp import TSP_SOLVERS
 
 PACKAGE = Path(robotsp.__file__).parent
@@ -27,7 +27,7 @@ REGISTRIES = {
     "GTSP_SOLVERS": (GTSP_SOLVERS, "gtsp/__init__.py", "solve"),
     "METHODS": (METHODS, "methods/__init__.py", "solve"),
     "METRICS": (METRICS, "metrics.py", "of_delta"),
-    "ROBOTS": (ROBOTS, "robots.py", None),
+    "ROBOTS": (ROBOTS, "robot_registry.py", None),
 }
 
 

@@ -13,7 +13,7 @@ from robotsp.cell import load_cell
 from robotsp.metrics import pairwise_cost
 from robotsp.paths import data_dir
 from robotsp.robot import load_robot
-from robotsp.robots import DEFAULT_TRACK_STEP
+from robotsp.robot_registry import DEFAULT_TRACK_STEP
 
 TRACK_CELL = data_dir() / "cells/airbus_vs060_track.yaml"
 CARRIAGE = 0.15  # m: the arm's base above the floor on the carriage

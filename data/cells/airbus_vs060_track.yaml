@@ -2,8 +2,8 @@
 # before the arm, meshes relative to the URDF, no SRDF), drilling four Airbus panels side by side
 # (airbus_four_panels.csv: 980 holes in the plane x = 0.57 m, drilled along +x, panels centred at
 # y = -0.825, -0.275, 0.275, 0.825 m and lifted by the carriage's 0.15 m). Nothing here is specific to a
-# track: its positions are tried every 0.25 m (robotsp.robots.DEFAULT_TRACK_STEP), its velocity is the
-# URDF's and the pairs left unchecked are derived from the URDF.
+# track: its positions are tried every 0.25 m (robotsp.robot_registry.DEFAULT_TRACK_STEP), its velocity is
+# the URDF's and the pairs left unchecked are derived from the URDF.
 name: airbus_vs060_track
 robot:
   urdf: ../robots/denso_vs060/vs060_track.urdf

@@ -11,7 +11,7 @@ from robotsp.experiments import subset
 from robotsp.layers import compute_layers
 from robotsp.paper import DIVISORS, HOME_NODES, SIZES, step_label
 from robotsp.results import relative_gap
-from robotsp.robots import DEFAULT_ROBOT
+from robotsp.robot_registry import DEFAULT_ROBOT
 from robotsp.tasks import airbus_panel
 
 STEPS = {step_label(d): d for d in DIVISORS}

@@ -11,7 +11,7 @@ import numpy as np
 
 from .. import paper
 from ..metrics import METRICS, pairwise_cost
-from ..robots import PAPER_ACCELERATION, PAPER_VELOCITY
+from ..robot_registry import PAPER_ACCELERATION, PAPER_VELOCITY
 from ..sequence import shortest_layered_path
 
 VELOCITY = np.array(PAPER_VELOCITY)

@@ -8,7 +8,7 @@ import numpy as np
 
 from robotsp import make_problem, solve
 from robotsp.robot import load_robot
-from robotsp.robots import DEFAULT_ROBOT
+from robotsp.robot_registry import DEFAULT_ROBOT
 from robotsp.scene import default_scene
 from robotsp.tasks import airbus_panel
 

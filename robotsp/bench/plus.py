@@ -17,7 +17,7 @@ from robotsp.methods import solve
 from robotsp.paper import SIZES as PAPER_SIZES
 from robotsp.problem import make_problem
 from robotsp.results import load_results
-from robotsp.robots import DEFAULT_ROBOT
+from robotsp.robot_registry import DEFAULT_ROBOT
 from robotsp.step3 import plan_motion
 from robotsp.tasks import airbus_panel
 

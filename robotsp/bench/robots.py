@@ -16,7 +16,7 @@ from robotsp.layers import compute_layers
 from robotsp.methods import solve
 from robotsp.problem import make_problem
 from robotsp.robot import load_robot
-from robotsp.robots import DEFAULT_ROBOT, ROBOTS
+from robotsp.robot_registry import DEFAULT_ROBOT, ROBOTS
 from robotsp.scene import default_scene
 from robotsp.tasks import Tasks, airbus_panel
 

@@ -135,7 +135,7 @@ def _pipeline(case: str) -> dict:
     from ..methods import solve
     from ..problem import make_problem
     from ..robot import load_robot
-    from ..robots import DEFAULT_ROBOT
+    from ..robot_registry import DEFAULT_ROBOT
     from ..scene import default_scene
 
     tasks = _tasks(case)
@@ -167,7 +167,7 @@ def _step3(case: str) -> dict:
     from ..execution import execute
     from ..methods import solve
     from ..robot import load_robot
-    from ..robots import DEFAULT_ROBOT
+    from ..robot_registry import DEFAULT_ROBOT
     from ..scene import default_scene
 
     tasks = _tasks(case)

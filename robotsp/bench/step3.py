@@ -15,7 +15,7 @@ from robotsp.bench.cell import pipe_rack
 from robotsp.cell import default_cell, load_cell
 from robotsp.experiments import subset
 from robotsp.paper import SIZES
-from robotsp.robots import DEFAULT_ROBOT
+from robotsp.robot_registry import DEFAULT_ROBOT
 from robotsp.step3 import plan_motion
 from robotsp.tasks import airbus_panel, load_tasks
 

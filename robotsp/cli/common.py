@@ -89,7 +89,7 @@ def check_options(args) -> None:
 
 def _add_robot_options(p, help_text: str = "the arm") -> None:
     from ..cell import DEFAULT_CELL
-    from ..robots import DEFAULT_ROBOT
+    from ..robot_registry import DEFAULT_ROBOT
 
     p.add_argument(
         "--cell",
@@ -146,7 +146,7 @@ def _cell(args):
 
 
 def _robot_list() -> str:
-    from ..robots import DEFAULT_ROBOT, ROBOTS
+    from ..robot_registry import DEFAULT_ROBOT, ROBOTS
 
     return (
         "\n".join(
