@@ -10,9 +10,9 @@ import time
 
 import numpy as np
 
-from robotsp import gtsp_search
 from robotsp.cell import default_cell
 from robotsp.experiments import subset
+from robotsp.gtsp.search import warm_up
 from robotsp.methods import solve
 from robotsp.paper import SIZES as PAPER_SIZES
 from robotsp.problem import make_problem
@@ -64,7 +64,7 @@ def run() -> list[str]:
     panel = airbus_panel()
     robot = default_cell(None if ROBOT == DEFAULT_ROBOT else ROBOT)  # the paper's cell
     t0 = time.process_time()
-    warm = gtsp_search.warm_up()
+    warm = warm_up()
     first = time.process_time() - t0
     solve(None, problem=make_problem(subset(panel, 10, seed=0), robot))  # first calls of Steps 1-2 unmeasured
     header = (

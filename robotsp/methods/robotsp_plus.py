@@ -1,4 +1,4 @@
-"""RoboTSP+: RoboTSP's Steps 1–2, then a local search on the GTSP itself (``robotsp.gtsp_search``): GTSP
+"""RoboTSP+: RoboTSP's Steps 1–2, then a local search on the GTSP itself (``robotsp.gtsp.search``): GTSP
 quality at RoboTSP speed."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 
-from ..gtsp_search import improve
+from ..gtsp.search import improve
 from ..problem import Problem
 from ..solution import Solution
 from ..tsp import TSP_SOLVERS, solve_tsp
