@@ -1,9 +1,11 @@
 """The package's seams: each pluggable kind is one Protocol plus one explicit list in its own module whose
 members carry their display names, no module imports one that imports it back, importing robotsp has no
 side effects and loads only what is used, the CLI forwards every method option, every registered robot
-loads with an IK that its forward kinematics confirms, and modules and functions stay short enough to read."""
+loads with an IK that its forward kinematics confirms, modules and functions stay short enough to read, and
+CONTRIBUTING.md's module map names every module."""
 
 import ast
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -237,6 +239,23 @@ def test_cli_forwards_every_declared_method_option():
         "seed": 0,
         "rounds": 3,
     }
+
+
+def _module_map(text: str) -> set[str]:
+    """The paths of robotsp/ and tools/ named in the last column of CONTRIBUTING.md's "Where things live"."""
+    section = text.split("## Where things live", 1)[1].split("\n## ", 1)[0]
+    rows = [line.rsplit("|", 2)[-2] for line in section.splitlines() if line.startswith("| ")]
+    return {m for row in rows for m in re.findall(r"`((?:robotsp|tools)/[^`]*)`", row)}
+
+
+def test_the_module_map_names_every_module_and_only_modules_that_exist():
+    """CONTRIBUTING.md's module map names every module and subpackage of robotsp/ (a subpackage as
+    ``robotsp/name/``), and every path it names exists."""
+    named = _module_map((ROOT / "CONTRIBUTING.md").read_text())
+    modules = {f"robotsp/{p.name}" for p in PACKAGE.glob("*.py")}
+    packages = {f"robotsp/{p.parent.name}/" for p in PACKAGE.glob("*/__init__.py")}
+    assert sorted((modules | packages) - named) == []
+    assert sorted(m for m in named if not (ROOT / m).exists()) == []
 
 
 def test_import_loads_only_what_is_used():
