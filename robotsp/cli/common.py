@@ -189,6 +189,14 @@ def _check_outputs(args, options, cell) -> None:
     check_outputs({o: (None if v == "-" else v) for o, v in given.items()}, inputs)  # "-": stdout
 
 
+def _inputs(args, outputs: tuple[str, ...]):
+    """What ``solve`` and ``tsp`` work on: the cell and the targets the options name, once the outputs (the
+    options ``outputs``) are checked against them."""
+    cell = _cell(args)
+    _check_outputs(args, outputs, cell)
+    return cell, _load(args, cell)
+
+
 def _json(payload: dict) -> str:
     return json.dumps(payload, indent=1) + "\n"
 

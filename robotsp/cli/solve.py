@@ -15,11 +15,9 @@ from .common import (
     EXIT_INCOMPLETE,
     _add_robot_options,
     _add_task_options,
-    _cell,
-    _check_outputs,
     _emit,
     _files_line,
-    _load,
+    _inputs,
     _say,
 )
 
@@ -206,9 +204,7 @@ def cmd_solve(args) -> int:
         from ..trajectory_files import TrajectoryFormat
 
         TrajectoryFormat.of(args.trajectory)
-    cell = _cell(args)
-    _check_outputs(args, ("out", "trajectory", "html"), cell)
-    tasks = _load(args, cell)
+    cell, tasks = _inputs(args, ("out", "trajectory", "html"))
     robot = cell.robot
     from ..problem import make_problem
 

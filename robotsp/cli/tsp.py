@@ -6,17 +6,7 @@ import argparse
 
 import numpy as np
 
-from .common import (
-    EXIT_COMPLETE,
-    _add_robot_options,
-    _add_task_options,
-    _cell,
-    _check_outputs,
-    _emit,
-    _files_line,
-    _load,
-    _say,
-)
+from .common import EXIT_COMPLETE, _add_robot_options, _add_task_options, _emit, _files_line, _inputs, _say
 
 
 def add_tsp_parser(sub) -> argparse.ArgumentParser:
@@ -40,10 +30,8 @@ def cmd_tsp(args) -> int:
     from ..tsp import TSP_SOLVERS, solve_tsp
 
     TSP_SOLVERS.get(args.solver)
-    cell = _cell(args)
-    _check_outputs(args, ("out",), cell)
+    cell, tasks = _inputs(args, ("out",))
     robot = cell.robot
-    tasks = _load(args, cell)
     if args.no_home:
         pts = tasks.tool_positions
     else:
