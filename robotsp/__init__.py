@@ -12,20 +12,20 @@ from ._version import __version__
 
 if TYPE_CHECKING:
     from .cell import Cell, default_cell, load_cell
+    from .end_effectors import Tool, pistol_drill, side_drill
     from .errors import InputError, PlanningError, RobotspError, SolverError, UnreachableError
     from .execution import execute
-    from .ik import Layers, compute_layers
+    from .layers import Layers, compute_layers
     from .methods import METHODS, solve
     from .metrics import METRICS, pairwise_cost
     from .problem import Problem, make_problem
     from .robot import Robot, RobotWorker, load_robot
-    from .robots import ROBOTS, RobotDescription
+    from .robot_registry import ROBOTS, RobotDescription
     from .scene import default_scene, floor, panel_plate
     from .sequence import shortest_layered_path
     from .shapes import Shape, ShapeKind
     from .solution import Leg, Solution, Status
     from .tasks import Tasks, airbus_panel, load_tasks
-    from .tools import Tool, pistol_drill, side_drill
     from .tsp import TSP_SOLVERS, Tour, solve_tsp
 
 #: where each public name lives: imported on first use, so that a command loads only what it needs
@@ -39,8 +39,8 @@ _WHERE = {
     "SolverError": "errors",
     "UnreachableError": "errors",
     "execute": "execution",
-    "Layers": "ik",
-    "compute_layers": "ik",
+    "Layers": "layers",
+    "compute_layers": "layers",
     "METHODS": "methods",
     "solve": "methods",
     "METRICS": "metrics",
@@ -50,8 +50,8 @@ _WHERE = {
     "Robot": "robot",
     "RobotWorker": "robot",
     "load_robot": "robot",
-    "ROBOTS": "robots",
-    "RobotDescription": "robots",
+    "ROBOTS": "robot_registry",
+    "RobotDescription": "robot_registry",
     "default_scene": "scene",
     "floor": "scene",
     "panel_plate": "scene",
@@ -64,9 +64,9 @@ _WHERE = {
     "Tasks": "tasks",
     "airbus_panel": "tasks",
     "load_tasks": "tasks",
-    "Tool": "tools",
-    "pistol_drill": "tools",
-    "side_drill": "tools",
+    "Tool": "end_effectors",
+    "pistol_drill": "end_effectors",
+    "side_drill": "end_effectors",
     "TSP_SOLVERS": "tsp",
     "Tour": "tsp",
     "solve_tsp": "tsp",
