@@ -8,6 +8,7 @@ and implementation, the baselines' tours) is shown for comparison only."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -78,7 +79,7 @@ def _row(study, quantity, variant, n, theirs, ours, why_fn) -> dict:
 
 def rows(ours: Ours, why_fn=None) -> pd.DataFrame:
     """Every number of the paper's file with ours beside it (see COLUMNS)."""
-    why_fn = why_fn or explain
+    why_fn = why_fn or partial(explain, tables=ours)
     out = []
     tsp = paper.tsp_solvers()
     for r in tsp.itertuples():
@@ -107,8 +108,9 @@ def rows(ours: Ours, why_fn=None) -> pd.DataFrame:
     return df
 
 
-def explain(study, quantity, variant, n, theirs, ours) -> str:
-    """Why a number is outside its tolerance: one sentence naming the cause and the evidence."""
+def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = None) -> str:
+    """Why a number is outside its tolerance: one sentence naming the cause and the evidence (from our
+    result ``tables`` and the paper's file where they hold it)."""
     if not np.isfinite(ours) and np.isfinite(theirs):
         return f"ours did not run or failed at {n} holes (see the result table's note) where the paper's ran"
     if np.isnan(ours):
@@ -128,11 +130,38 @@ def explain(study, quantity, variant, n, theirs, ours) -> str:
         return (
             f"{ours:.1f} s vs {theirs:.1f} s ({d:+.1%}): Step 3's planners differ (the paper's: OpenRAVE "
             "BiRRT, 100 iterations, 30 shortcut rounds, OpenRAVE's retimer; ours: straight lines where free, "
-            "else RRT-Connect with shortcutting, TOPP-RA)"
+            f"else RRT-Connect with shortcutting, TOPP-RA){_paper_metric_runs(n)}"
         )
     if quantity.startswith("cspace_cost"):
-        return f"{ours:.2f} vs {theirs:.2f} ({d:+.1%}): the Step 1 tour differs (our 2-opt is nearer optimal)"
+        return f"{ours:.2f} vs {theirs:.2f} ({d:+.1%}): {_tour_evidence(n, ours, theirs, tables)}"
     return f"{ours:.4g} vs {theirs:.4g} ({d:+.1%})"
+
+
+def _paper_metric_runs(n: int) -> str:
+    """The paper's own execution times at n holes under its three metrics (the spread of its Step 3)."""
+    m = paper.metrics()
+    m = m[m["n"] == n]
+    if m.empty:
+        return ""
+    runs = ", ".join(f"{r.metric} {r.execution_time:.1f} s" for r in m.itertuples())
+    return f"; the paper's own runs at {n} holes under its three metrics took {runs}"
+
+
+def _tour_evidence(n: int, ours: float, theirs: float, tables: Ours | None) -> str:
+    """How far RoboTSP's C-space cost is above the best tour found at n holes, ours and the paper's: a
+    task-space tour (Step 1) fixes the order, and near-equal ones differ in C-space."""
+    cause = "Step 1's task-space tour fixes the order, and tours of near-equal length differ in C-space"
+    theirs_all = paper.comparison()
+    theirs_best = float(theirs_all.loc[theirs_all["n"] == n, "cspace_cost"].min())
+    if tables is None or tables.comparison is None or "cspace_cost" not in tables.comparison:
+        return cause
+    ours_best = float(tables.comparison.loc[tables.comparison["n"] == n, "cspace_cost"].min())
+    if not (np.isfinite(ours_best) and np.isfinite(theirs_best) and ours_best > 0 and theirs_best > 0):
+        return cause
+    return (
+        f"{cause}: ours is {ours / ours_best - 1:+.0%} above the best tour we found at {n} holes "
+        f"({ours_best:.2f}), the paper's {theirs / theirs_best - 1:+.0%} above its best ({theirs_best:.2f})"
+    )
 
 
 def summary(df: pd.DataFrame) -> pd.DataFrame:

@@ -93,3 +93,20 @@ def test_the_notebook_writes_the_report_from_result_tables(tmp_path):
     md = (figures / "reproduction.md").read_text(encoding="utf-8")
     assert md.startswith("# Reproduction report") and (figures / "reproduction.json").is_file()
     assert (figures / "reproduction.png").stat().st_size > 1000
+
+
+def test_a_cspace_cost_outside_names_how_far_each_is_above_its_best_tour():
+    """RoboTSP's C-space cost 20 % above the paper's at 25 holes: the reason states ours against the best tour
+    of our table (hand-computed: 1.2 × 13.7087 / 11.0 − 1 = +50 %) and the paper's against its GLKH's
+    (13.7087 / 10.7488 − 1 = +28 %); the paper's three metric runs are quoted for an execution time."""
+    ours = _ours_equal_to_the_paper()
+    cmp = ours.comparison.copy()
+    at25 = cmp["n"] == 25
+    cmp.loc[at25 & (cmp["method"] == "robotsp"), "cspace_cost"] *= 1.2
+    cmp.loc[at25 & (cmp["method"] != "robotsp"), "cspace_cost"] = 11.0
+    cmp.loc[at25 & (cmp["method"] == "robotsp"), "execution_time"] *= 1.5
+    df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, ours.metrics, ours.discretization, cmp))
+    bad = df[(df["within"] == "no") & (df["study"] == "comparison")].set_index("quantity")["why"]
+    assert "+50% above the best tour we found at 25 holes (11.00)" in bad["cspace_cost"]
+    assert "the paper's +28% above its best (10.75)" in bad["cspace_cost"]
+    assert "euclidean 20.1 s" in bad["execution_time"] and "max_joint_diff 19.7 s" in bad["execution_time"]
