@@ -327,7 +327,7 @@ def metric_benchmark(
     scheduler=None,
     progress: bool = True,
 ) -> pd.DataFrame:
-    """RoboTSP with each configuration-space metric on the same seeded random subsets: n, metric,
+    """RoboTSP with each configuration-space metric on the same subsets (``subset``): n, metric,
     cpu_time (Step 2: edge costs + DP, s), cspace_cost (in that metric), execution_time (Step 3, s; NaN if a
     leg failed), failures, num_configurations."""
     sizes, metrics = _check_sizes(sizes), _check_names(metrics, METRICS, "metrics")
@@ -345,7 +345,7 @@ def metric_benchmark(
 
 
 def _step_case(n: int, divisor: int, seed: int, plan_time: float, robot: str) -> dict:
-    """RoboTSP's Steps 1–3 on the seeded n-hole subset at the free-DoF step π / divisor."""
+    """RoboTSP's Steps 1–3 on the n-hole subset (``subset``) at the free-DoF step π / divisor."""
     problem, arm = _setup(n, seed, np.pi / divisor, robot)
     sol = _step3(solve(problem.tasks, problem=problem), problem, seed, plan_time)
     return _row(sol, n=n, robot=robot, divisor=divisor)
@@ -362,7 +362,7 @@ def discretization_benchmark(
     scheduler=None,
     progress: bool = True,
 ) -> pd.DataFrame:
-    """RoboTSP at free-DoF steps π / divisor on the same seeded random subsets: n, step_label, step (rad),
+    """RoboTSP at free-DoF steps π / divisor on the same subsets (``subset``): n, step_label, step (rad),
     num_configurations (Table I), cpu_time (Steps 1–3 incl. IK, s), execution_time (s; NaN if a leg
     failed)."""
     sizes, divisors = _check_sizes(sizes), _check_divisors(divisors)
@@ -406,7 +406,7 @@ def comparison_benchmark(
     scheduler=None,
     progress: bool = True,
 ) -> pd.DataFrame:
-    """Every method at π/4 on the same seeded random subsets: n, method, cpu_time (total, s), cspace_cost
+    """Every method at π/4 on the same subsets (``subset``): n, method, cpu_time (total, s), cspace_cost
     (NaN when unsolved), execution_time (s), failures, solved, stopped_by_limit, gap = cspace_cost / exact's
     at that n − 1. ``exact`` runs only where n <= exact_max_targets.
 
@@ -420,7 +420,6 @@ def comparison_benchmark(
     sizes, methods = _check_sizes(sizes), _check_names(methods, METHODS, "methods")
     (seed,) = _check_options(seed, n_jobs, robot)
     gtsp_time_limit = optional_positive(gtsp_time_limit, "gtsp_time_limit")
-    timed = gtsp_time_limit is not None
     plan_time = optional_positive(plan_time, "plan_time")
     if (
         isinstance(exact_max_targets, bool)
@@ -436,17 +435,7 @@ def comparison_benchmark(
     if plus_rounds is not None:
         plus_rounds = integer(plus_rounds, "plus_rounds", low=1)
     everywhere = max(sizes)
-    variants = {  # method -> (options, label, largest n it runs at)
-        "gtsp_lkh": [
-            ({"time_limit": gtsp_time_limit, "effort": e}, "gtsp_lkh" if e == "medium" else f"gtsp_lkh_{e}",
-             everywhere)
-            for e in (dict.fromkeys(lkh_efforts) if timed else ())
-        ]
-        + [({"time_limit": math.inf, "effort": t}, f"gtsp_lkh{t}", trials_max)
-           for t in dict.fromkeys(trials)],
-        "gtsp_pyvrp": ([({"time_limit": gtsp_time_limit}, None, everywhere)] if timed else [])
-        + [({"time_limit": math.inf, "effort": it}, f"gtsp_pyvrp{it}", everywhere)
-           for it in dict.fromkeys(iterations)],
+    variants = _gtsp_variants(gtsp_time_limit, lkh_efforts, trials, iterations, trials_max, everywhere) | {
         "exact": [({}, None, exact_max_targets)],
         "robotsp_plus": [({} if plus_rounds is None else {"rounds": plus_rounds, "time_limit": None}, None,
                           everywhere)],
@@ -469,6 +458,24 @@ def comparison_benchmark(
     df = _sweep(_comparison_case, cases, "comparison", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
     df["gap"] = gap(df, "method", "exact", "cspace_cost")
     return df
+
+
+def _gtsp_variants(time_limit, efforts, trials, iterations, trials_max: int, everywhere: int) -> dict:
+    """The GTSP rows of the comparison, method -> [(options, label, largest n it runs at)]: work-limited (LKH
+    trials, PyVRP iterations) and, where ``time_limit`` is given, time-limited (LKH per effort, PyVRP)."""
+    timed = time_limit is not None
+    return {
+        "gtsp_lkh": [
+            ({"time_limit": time_limit, "effort": e}, "gtsp_lkh" if e == "medium" else f"gtsp_lkh_{e}",
+             everywhere)
+            for e in (dict.fromkeys(efforts) if timed else ())
+        ]
+        + [({"time_limit": math.inf, "effort": t}, f"gtsp_lkh{t}", trials_max)
+           for t in dict.fromkeys(trials)],
+        "gtsp_pyvrp": ([({"time_limit": time_limit}, None, everywhere)] if timed else [])
+        + [({"time_limit": math.inf, "effort": it}, f"gtsp_pyvrp{it}", everywhere)
+           for it in dict.fromkeys(iterations)],
+    }  # fmt: skip
 
 
 # -------------------- robots side by side
@@ -532,7 +539,7 @@ def anytime_benchmark(
 ) -> pd.DataFrame:
     """Best C-space cost found so far against the solver's time, for each method given ``time_limit``
     seconds (robotsp_plus: CPU, Steps 1–2 included; the GTSP solvers: their wall clock, single-threaded),
-    at π/4 on the seeded random subsets: n, robot, method, time (s), cost — one row per improvement."""
+    at π/4 on the subsets of ``subset``: n, robot, method, time (s), cost — one row per improvement."""
     sizes = _check_sizes(sizes)
     methods = _check_names(methods, METHODS, "methods")
     seed, time_limit = _check_options(seed, n_jobs, robot, time_limit=time_limit)

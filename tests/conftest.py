@@ -1,6 +1,10 @@
 """Shared fixtures, built once per test process (each pytest-xdist worker builds its own): the Airbus panel,
 the UR5 with drill in its scene, its π/4 configuration layers, the 50- and 245-hole problems on it, and a
-headless Chromium for the browser tests."""
+headless Chromium for the browser tests; and ``shared``, for a value computed once per run across workers."""
+
+import fcntl
+import os
+import pickle
 
 import numpy as np
 import pytest
@@ -48,3 +52,22 @@ def chromium():
     if exe is None:
         pytest.skip(why)
     return exe
+
+
+@pytest.fixture(scope="session")
+def shared(tmp_path_factory):
+    """``shared(name, fn)``: fn() computed once for the whole run, whichever pytest-xdist worker asks first
+    (under a file lock, pickled into the run's temporary folder, which every worker of the run shares); the
+    other workers read it back instead of computing it again."""
+    base = tmp_path_factory.getbasetemp()
+    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+
+    def compute(name: str, fn):
+        path = root / f"shared-{name}.pkl"
+        with open(root / f"shared-{name}.lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            if not path.exists():
+                path.write_bytes(pickle.dumps(fn()))
+            return pickle.loads(path.read_bytes())
+
+    return compute

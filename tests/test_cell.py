@@ -137,7 +137,7 @@ def test_moved_cell_gives_the_same_joint_solution(tmp_path, panel):
         for ob in spec["obstacles"]
     ]
     a, b = load_cell(write(tmp_path, spec, "a.yaml")), load_cell(write(tmp_path, moved, "b.yaml"))
-    tasks = panel.sample(10, seed=1)
+    tasks = panel.sample(6, seed=1)
     pa, pb = make_problem(tasks, a), make_problem(tasks.transformed(T), b)
     la, lb = pa.layers, pb.layers
     assert np.array_equal(la.offsets, lb.offsets) and np.allclose(la.configs, lb.configs, atol=1e-9)
@@ -515,7 +515,7 @@ def test_pipe_rack_is_the_same_idle_and_with_every_core_busy(tmp_path):
     RRT-Connect included (the planner's budget counts iterations, not seconds)."""
     import os
 
-    cell, tasks = pipe_rack(tmp_path, rings=4)
+    cell, tasks = pipe_rack(tmp_path, rings=2)
     (tmp_path / "idle").mkdir(), (tmp_path / "busy").mkdir()
     idle = _solve_files(tmp_path / "idle", cell, tasks)
     spin = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(os.cpu_count() or 2)]

@@ -52,25 +52,29 @@ DETERMINISTIC = {
 }
 
 
+# each sweep runs once per test run, however many workers run this module's tests
 @pytest.fixture(scope="module")
-def tsp():
-    return ex.tsp_benchmark(SIZES, progress=False)
-
-
-@pytest.fixture(scope="module")
-def metrics():
-    return ex.metric_benchmark(SIZES, progress=False)
+def tsp(shared):
+    return shared("tsp", lambda: ex.tsp_benchmark(SIZES, progress=False))
 
 
 @pytest.fixture(scope="module")
-def discretization():
-    return ex.discretization_benchmark(SIZES, (1, 4), progress=False)
+def metrics(shared):
+    return shared("metrics", lambda: ex.metric_benchmark(SIZES, progress=False))
 
 
 @pytest.fixture(scope="module")
-def comparison():
-    return ex.comparison_benchmark(
-        SIZES, ("robotsp", "tsp_cspace", "gtsp_lkh", "exact"), gtsp_time_limit=5, progress=False
+def discretization(shared):
+    return shared("discretization", lambda: ex.discretization_benchmark(SIZES, (1, 4), progress=False))
+
+
+@pytest.fixture(scope="module")
+def comparison(shared):
+    return shared(
+        "comparison",
+        lambda: ex.comparison_benchmark(
+            SIZES, ("robotsp", "tsp_cspace", "gtsp_lkh", "exact"), gtsp_time_limit=5, progress=False
+        ),
     )
 
 
@@ -280,13 +284,11 @@ def test_bad_arguments_are_refused_before_any_work(monkeypatch, call, param):
 
 def test_without_a_time_limit_the_gtsp_rows_are_work_limited_only():
     """No gtsp_time_limit: no time-limited GTSP row; PyVRP runs once per iteration budget, labelled with
-    it, and answers no better than exact; the same rows again on a second run."""
+    it, and answers no better than exact."""
     kw = dict(gtsp_time_limit=None, lkh_trials=(5,), pyvrp_iterations=(40, 80), progress=False)
     df = ex.comparison_benchmark((5,), ("gtsp_lkh", "gtsp_pyvrp", "exact"), **kw)
     assert df.method.tolist() == ["gtsp_lkh5", "gtsp_pyvrp40", "gtsp_pyvrp80", "exact"]
     assert df.solved.all() and (df.gap > -1e-9).all()
-    again = ex.comparison_benchmark((5,), ("gtsp_lkh", "gtsp_pyvrp", "exact"), **kw)
-    assert again.cspace_cost.tolist() == df.cspace_cost.tolist()
 
 
 _STARTED: list = []

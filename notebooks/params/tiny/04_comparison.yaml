@@ -1,4 +1,5 @@
 sizes: [5, 8]
+methods: [robotsp, robotsp_plus, gtsp_lkh, gtsp_pyvrp, exact]
 exact_max_targets: 5
 lkh_trials: [20]
 pyvrp_iterations: [200]
