@@ -268,3 +268,20 @@ def test_cli_check_takes_the_solves_robot_options(tmp_path, capsys):
     assert main(["check", str(out), str(traj), "--robot", "ur5"]) == EXIT_COMPLETE
     assert main(["check", str(out), str(traj)]) == EXIT_BAD_INPUT
     assert "robot is 'ur5'" in capsys.readouterr().err
+
+
+def test_the_boxes_of_an_exact_mesh_bound_every_point_of_its_triangles(cell):
+    """Random points on the jig's triangles (the paper cell's largest exact mesh) each lie in one of its
+    fine boxes and in one of its coarse boxes: the distance bound of the clearance search is a lower bound."""
+    import trimesh
+
+    model = FclModel(cell.robot, cell.obstacles)
+    ((b, (cc, ch, fc, fh)),) = [(b, p) for b, p in model.parts.items() if "jig" in model.bodies[b].name]
+    jig = next(s for s in cell.obstacles if "jig" in s.name)
+    mesh = trimesh.load(str(jig.mesh), force="mesh")
+    points, _ = trimesh.sample.sample_surface(mesh, 4000, seed=0)
+    points = points * np.asarray(jig.scale) @ jig.pose[:3, :3].T + jig.pose[:3, 3]
+    for c, h in ((fc, fh), (cc, ch)):
+        inside = (np.abs(points[:, None] - c) <= h + 1e-12).all(axis=-1).any(axis=1)
+        assert inside.all()
+    assert len(cc) < len(fc)

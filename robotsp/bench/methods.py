@@ -1,21 +1,17 @@
-"""Every method at π/4: CPU time, C-space cost and task execution time; gap to exact where exact ran."""
+"""Every method at π/4 under work budgets, Step 3 by ``plan_motion``: CPU time, C-space cost, execution time
+and gap to exact where exact ran; the paper's numbers below each size."""
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
-from robotsp import make_problem, paper, solve
-from robotsp.cell import default_cell
-from robotsp.errors import InputError
-from robotsp.execution import execute
-from robotsp.experiments import subset
+from robotsp import paper
+from robotsp.experiments import comparison_benchmark
 from robotsp.paper import SIZES as PAPER_SIZES
-from robotsp.results import relative_gap
-from robotsp.tasks import airbus_panel
 
 SIZES = (8,) + PAPER_SIZES
+#: the comparison notebook's work budgets: LKH's trials (up to 50 targets), PyVRP's iterations, RoboTSP+'s rounds
+LKH_TRIALS, LKH_MAX_TARGETS, PYVRP_ITERATIONS, PLUS_ROUNDS = 100, 50, 5000, 200
 
 
 def _paper_line(n: int) -> str:
@@ -38,54 +34,30 @@ def _num(v) -> str:
 
 
 def run() -> list[str]:
-    limit = float(os.environ.get("ROBOTSP_BENCH_GTSP_LIMIT", "30"))
-    panel = airbus_panel()
-    cell = default_cell()
-    robot = cell.robot
-    methods = [
-        ("robotsp", {}),
-        ("tsp_cspace", {}),
-        ("gtsp_lkh", {"time_limit": limit}),
-        ("gtsp_pyvrp", {"time_limit": limit}),
-        ("exact", {}),
-    ]
+    df = comparison_benchmark(
+        SIZES,
+        ("robotsp", "robotsp_plus", "tsp_cspace", "gtsp_lkh", "gtsp_pyvrp", "exact"),
+        gtsp_time_limit=None,
+        lkh_trials=(LKH_TRIALS,),
+        lkh_trials_max_targets=LKH_MAX_TARGETS,
+        pyvrp_iterations=(PYVRP_ITERATIONS,),
+        plus_rounds=PLUS_ROUNDS,
+        progress=False,
+    )
     lines = [
-        f"GTSP time limit {limit:g} s (ROBOTSP_BENCH_GTSP_LIMIT); the paper's subsets; "
-        "cost = C-space cost (max_joint_diff); exec = task execution time",
-        f"{'n':>4} {'method':<11} {'CPU s':>8} {'cost':>8} {'exec s':>8} {'gap':>8}",
+        f"work budgets: LKH {LKH_TRIALS} trials (n <= {LKH_MAX_TARGETS}), PyVRP {PYVRP_ITERATIONS} iterations, "
+        f"RoboTSP+ {PLUS_ROUNDS} rounds; the paper's subsets; cost = C-space cost (max_joint_diff); "
+        "exec = task execution time after Step 3",
+        f"{'n':>4} {'method':<16} {'CPU s':>8} {'cost':>8} {'exec s':>8} {'gap':>8}",
     ]
-    for n in SIZES:
-        tasks = subset(panel, n, seed=0)
-        problem = make_problem(tasks, cell)
-        rows, exact_cost = [], None
-        for name, opts in methods:
-            try:
-                sol = solve(tasks, problem=problem, method=name, **opts)
-            except InputError as e:
-                rows.append((name, None, None, None, f"not run: {e}"))
-                continue
-            if sol.solved:
-                sol = execute(sol, robot, seed=0)
-            if name == "exact":
-                exact_cost = sol.cspace_cost
-            note = (
-                "stopped by limit, no answer"
-                if not sol.solved
-                else ("stopped by limit" if sol.info.get("stopped_by_limit") else "")
+    for n, rows in df.groupby("n", sort=True):
+        for r in rows.itertuples():
+            gap = "" if not np.isfinite(r.gap) else f"{100 * r.gap:7.2f}%"
+            note = f"{r.failures} leg(s) not planned" if r.failures else ("" if r.solved else "no answer")
+            lines.append(
+                f"{n:>4} {r.method:<16} {_num(r.cpu_time)} {_num(r.cspace_cost)} {_num(r.execution_time)}"
+                f" {gap:>8} {note}"
             )
-            rows.append(
-                (name, sol.cpu_time, sol.cspace_cost if sol.solved else None, sol.execution_time, note)
-            )
-            if sol.failures:
-                rows[-1] = (*rows[-1][:4], f"{len(sol.failures)} leg(s) not plannable (inf)")
-        for name, cpu, cost, et, note in rows:
-            if cpu is None:
-                lines.append(f"{n:>4} {name:<11} {'-':>8} {'-':>8} {'-':>8} {'':>8} {note[:80]}")
-                continue
-            gap = (
-                "" if exact_cost is None or cost is None else f"{100 * relative_gap(cost, exact_cost):7.2f}%"
-            )
-            lines.append(f"{n:>4} {name:<11} {_num(cpu)} {_num(cost)} {_num(et)} {gap:>8} {note[:80]}")
         if n in PAPER_SIZES:
             lines.append(f"     paper (Denso VS060): {_paper_line(n)}")
     return lines

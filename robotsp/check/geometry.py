@@ -128,6 +128,53 @@ def _mesh_geometry(path: Path, scale, exact: bool = True):
     return bvh, V
 
 
+#: triangles per leaf of the boxes that bound an exact mesh obstacle piecewise
+LEAF_TRIANGLES = 64
+#: the longest triangle edge, as a fraction of the mesh's largest extent, in those boxes
+LEAF_EDGE = 1 / 32
+
+
+def _bisected(T: np.ndarray, longest: float) -> np.ndarray:
+    """Triangles (F, 3, 3) halved at the midpoint of their longest edge until no edge exceeds ``longest``:
+    the same surface, in pieces small enough to be bounded tightly."""
+    done = []
+    while len(T):
+        edges = np.linalg.norm(T[:, [1, 2, 0]] - T, axis=-1)  # edge k joins corners k and k+1
+        long = edges.max(axis=1) > longest
+        done.append(T[~long])
+        T, k = T[long], edges[long].argmax(axis=1)
+        a = T[np.arange(len(T)), k]
+        b = T[np.arange(len(T)), (k + 1) % 3]
+        c = T[np.arange(len(T)), (k + 2) % 3]
+        m = (a + b) / 2
+        T = np.concatenate([np.stack([a, m, c], axis=1), np.stack([m, b, c], axis=1)])
+    return np.concatenate(done)
+
+
+def mesh_parts(path: Path, scale, leaf: int = LEAF_TRIANGLES) -> tuple[np.ndarray, np.ndarray]:
+    """(centres, half extents), each (K, 3), of boxes in the mesh's frame that together bound every
+    triangle of an exact mesh: its triangles bisected to short edges, then split at the median centroid
+    along the longest side until a leaf holds at most ``leaf``. A distance to the mesh's triangles is at
+    least the distance to the nearest box, a far tighter bound than one box around a large mesh."""
+    V, F = _trimesh(Path(path).resolve())
+    V = V * np.asarray(scale, float)
+    T = _bisected(V[F], LEAF_EDGE * float(np.ptp(V, axis=0).max()))
+    lo, hi, mid = T.min(axis=1), T.max(axis=1), T.mean(axis=1)
+    boxes, todo = [], [np.arange(len(T))]
+    while todo:
+        idx = todo.pop()
+        blo, bhi = lo[idx].min(axis=0), hi[idx].max(axis=0)
+        if len(idx) <= leaf:
+            boxes.append(((blo + bhi) / 2, (bhi - blo) / 2))
+            continue
+        axis = int(np.argmax(bhi - blo))
+        order = np.argsort(mid[idx, axis], kind="stable")
+        half = len(idx) // 2
+        todo += [idx[order[:half]], idx[order[half:]]]
+    c, h = zip(*boxes)
+    return np.array(c), np.array(h)
+
+
 def _primitive(kind: str, size) -> tuple:
     """(fcl geometry, local AABB half extents) of a box (edges), sphere (radius) or cylinder (radius,
     length)."""

@@ -9,7 +9,12 @@ import numpy as np
 import pinocchio as pin
 
 from ..errors import InputError
-from .geometry import Body, Groups, Urdf, geometry, srdf_pairs, tf
+from .geometry import Body, Groups, Urdf, geometry, mesh_parts, srdf_pairs, tf
+
+#: samples per block when bounding distances to the pieces of exact mesh obstacles (bounds memory)
+BLOCK = 256
+#: boxes per exact mesh obstacle in the bound computed for every sample (the finer ones refine it on demand)
+COARSE = 64
 
 
 class FclModel:
@@ -47,6 +52,7 @@ class FclModel:
         self.flange = model.getFrameId(desc.flange)
         self.tcp = np.asarray(robot.tool.tcp, float)
         self.bodies = self._bodies(robot, urdf, groups, obstacles)
+        self.parts = self._parts(robot.obstacles if obstacles is None else obstacles)
         skip = {frozenset((groups.find(p), groups.find(c))) for t, p, c, _, _ in urdf.joints.values()}
         skip |= {frozenset((groups.find(a), groups.find(b))) for a, b in srdf_pairs(desc.srdf_path)
                  if a in urdf.collisions and b in urdf.collisions}  # fmt: skip
@@ -77,6 +83,21 @@ class FclModel:
             obj = fcl.CollisionObject(geom, tf(s.pose))
             bodies.append(Body(f"obstacle:{s.name}", f"obstacle:{s.name}", -1, s.pose, obj, c, h))
         return bodies
+
+    def _parts(self, obstacles) -> dict[int, tuple]:
+        """Body index -> world boxes that bound each exact mesh obstacle piecewise: (coarse centres, coarse
+        half extents, fine centres, fine half extents); each coarse box bounds consecutive fine ones."""
+        first = len(self.bodies) - len(obstacles)
+        out = {}
+        for k, s in enumerate(obstacles):
+            if s.kind.value == "mesh" and s.exact:
+                c, h = mesh_parts(s.mesh, s.scale)
+                T = np.asarray(s.pose, float)
+                c, h = c @ T[:3, :3].T + T[:3, 3], h @ np.abs(T[:3, :3]).T
+                starts = np.arange(0, len(c), -(-len(c) // COARSE))
+                lo, hi = np.minimum.reduceat(c - h, starts), np.maximum.reduceat(c + h, starts)
+                out[first + k] = ((lo + hi) / 2, (hi - lo) / 2, c, h)
+        return out
 
     def _pairs(self, skip: set, home: np.ndarray) -> None:
         """The pairs to check: bodies of different rigid groups, not both fixed in the world, not exempt
@@ -148,20 +169,45 @@ class FclModel:
             > 0
         )
 
-    def _boxes(self, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """World AABBs (centres, half extents), each (N, B, 3), of the bodies at poses P (N, B, 4, 4)."""
-        c = np.stack([b.center for b in self.bodies])
-        h = np.stack([b.half for b in self.bodies])
+    def _boxes(self, P: np.ndarray, which=None) -> tuple[np.ndarray, np.ndarray]:
+        """World AABBs (centres, half extents), each (N, B, 3), of the bodies at poses P (N, B, 4, 4), or
+        of the bodies ``which`` at their poses P (N, len(which), 4, 4)."""
+        bodies = self.bodies if which is None else [self.bodies[k] for k in which]
+        c = np.stack([b.center for b in bodies])
+        h = np.stack([b.half for b in bodies])
         R = P[..., :3, :3]
         return np.einsum("nbij,bj->nbi", R, c) + P[..., :3, 3], np.einsum("nbij,bj->nbi", np.abs(R), h)
 
+    @staticmethod
+    def _box_gap(c, h, cb, hb):
+        """Distance between the box (c, h) and the nearest of the boxes (cb, hb), each (..., 3)."""
+        return np.linalg.norm(np.maximum(np.abs(c - cb) - h - hb, 0.0), axis=-1).min(axis=-1)
+
     def _gaps(self, P: np.ndarray, pairs: np.ndarray) -> np.ndarray:
-        """(N, len(pairs)) distance between the world AABBs of each pair (0 where they overlap): a lower
-        bound on the bodies' distance."""
+        """(N, len(pairs)) distance between the world AABBs of each pair (0 where they overlap), the coarse
+        pieces of an exact mesh obstacle each its own box: a lower bound on the bodies' distance."""
         c, h = self._boxes(P)
         i, j = pairs[:, 0], pairs[:, 1]
-        gap = np.abs(c[:, i] - c[:, j]) - h[:, i] - h[:, j]
-        return np.linalg.norm(np.maximum(gap, 0.0), axis=-1)
+        gap = np.linalg.norm(np.maximum(np.abs(c[:, i] - c[:, j]) - h[:, i] - h[:, j], 0.0), axis=-1)
+        for b, (cb, hb, _, _) in self.parts.items():
+            for side in (0, 1):
+                cols = np.flatnonzero(pairs[:, side] == b)
+                if not len(cols):
+                    continue
+                m = pairs[cols, 1 - side]
+                for s in range(0, len(P), BLOCK):
+                    rows = slice(s, s + BLOCK)
+                    gap[rows, cols] = self._box_gap(c[rows, m, None], h[rows, m, None], cb, hb)
+        return gap
+
+    def _fine_gap(self, P: np.ndarray, n: int, i: int, j: int) -> float:
+        """The lower bound of ``_gaps`` for bodies i and j at sample n, with the fine pieces of an exact mesh
+        obstacle among them (0 for any other pair)."""
+        b, m = (i, j) if i in self.parts else (j, i)
+        if b not in self.parts:
+            return 0.0
+        c, h = self._boxes(P[n : n + 1, [m]], [m])
+        return float(self._box_gap(c[0], h[0], *self.parts[b][2:]))
 
     def collisions(self, P: np.ndarray) -> list[tuple[int, int]]:
         """(sample, pair) of every pair in collision at the body poses P (N, B, 4, 4)."""
@@ -193,6 +239,8 @@ class FclModel:
             if lb[n, kk] >= best:
                 break
             i, j = self.pairs[pairs[kk]]
+            if self._fine_gap(P, n, i, j) >= best:
+                continue
             res = fcl.DistanceResult()
             dist = fcl.distance(self._place(P[n], i), self._place(P[n], j), req, res)
             if dist < best:
