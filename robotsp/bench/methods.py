@@ -10,7 +10,7 @@ from robotsp.experiments import comparison_benchmark
 from robotsp.paper import SIZES as PAPER_SIZES
 
 SIZES = (8,) + PAPER_SIZES
-#: the comparison notebook's work budgets: LKH's trials (up to 50 targets), PyVRP's iterations, RoboTSP+'s rounds
+#: the comparison notebook's work budgets: LKH trials (up to 50 targets), PyVRP iterations, RoboTSP+ rounds
 LKH_TRIALS, LKH_MAX_TARGETS, PYVRP_ITERATIONS, PLUS_ROUNDS = 100, 50, 5000, 200
 
 
@@ -45,9 +45,9 @@ def run() -> list[str]:
         progress=False,
     )
     lines = [
-        f"work budgets: LKH {LKH_TRIALS} trials (n <= {LKH_MAX_TARGETS}), PyVRP {PYVRP_ITERATIONS} iterations, "
-        f"RoboTSP+ {PLUS_ROUNDS} rounds; the paper's subsets; cost = C-space cost (max_joint_diff); "
-        "exec = task execution time after Step 3",
+        f"work budgets: LKH {LKH_TRIALS} trials (n <= {LKH_MAX_TARGETS}), "
+        f"PyVRP {PYVRP_ITERATIONS} iterations, RoboTSP+ {PLUS_ROUNDS} rounds; the paper's subsets; "
+        "cost = C-space cost (max_joint_diff); exec = task execution time after Step 3",
         f"{'n':>4} {'method':<16} {'CPU s':>8} {'cost':>8} {'exec s':>8} {'gap':>8}",
     ]
     for n, rows in df.groupby("n", sort=True):
