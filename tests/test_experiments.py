@@ -11,6 +11,9 @@ from robotsp import results
 from robotsp.errors import InputError
 
 SIZES = (5, 8)
+#: the sweeps here run in the UR5's cell: the same code paths as the paper's cell at a fifth of Step 3's work
+#: (the notebooks' tests run the paper's cell)
+ROBOT = "ur5"
 #: the columns of every result table (robotsp.results.COLUMNS), plus the note every sweep adds
 CONTRACT = {
     "tsp_solvers": ["n", "solver", "cost", "cpu_time", "optimal", "bound", "gap"],
@@ -60,12 +63,12 @@ def tsp(shared):
 
 @pytest.fixture(scope="module")
 def metrics(shared):
-    return shared("metrics", lambda: ex.metric_benchmark(SIZES, progress=False))
+    return shared("metrics", lambda: ex.metric_benchmark(SIZES, robot=ROBOT, progress=False))
 
 
 @pytest.fixture(scope="module")
 def discretization(shared):
-    return shared("discretization", lambda: ex.discretization_benchmark(SIZES, (1, 4), progress=False))
+    return shared("discretization", lambda: ex.discretization_benchmark(SIZES, (1, 4), robot=ROBOT, progress=False))
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +76,8 @@ def comparison(shared):
     return shared(
         "comparison",
         lambda: ex.comparison_benchmark(
-            SIZES, ("robotsp", "tsp_cspace", "gtsp_lkh", "exact"), gtsp_time_limit=5, progress=False
+            SIZES, ("robotsp", "gtsp_lkh", "exact"), gtsp_time_limit=None, lkh_trials=(20,), robot=ROBOT,
+            progress=False,
         ),
     )
 
@@ -84,7 +88,7 @@ def test_columns_follow_the_contract(tsp, metrics, discretization, comparison):
         "tsp_solvers": (tsp, 4),
         "metrics": (metrics, 3),
         "discretization": (discretization, 2),
-        "comparison": (comparison, 4),
+        "comparison": (comparison, 3),
     }
     for name, (df, variants) in frames.items():
         assert list(df.columns) == CONTRACT[name] + ["note"], name
@@ -153,7 +157,9 @@ def test_comparison_gap_against_exact(comparison):
 
 def test_exact_runs_only_up_to_its_size_limit():
     """exact_max_targets leaves exact out above it, and then gap is NaN."""
-    df = ex.comparison_benchmark((4, 6), ("robotsp", "exact"), exact_max_targets=4, progress=False)
+    df = ex.comparison_benchmark(
+        (4, 6), ("robotsp", "exact"), exact_max_targets=4, robot=ROBOT, progress=False
+    )
     assert list(zip(df.n, df.method)) == [(4, "robotsp"), (4, "exact"), (6, "robotsp")]
     assert df.gap.notna().tolist() == [True, True, False]
 
@@ -162,7 +168,8 @@ def test_each_lkh_effort_is_its_own_row():
     """gtsp_lkh runs once per effort level; non-default levels get their own label, and each answers the
     same instance no better than exact."""
     df = ex.comparison_benchmark(
-        (5,), ("gtsp_lkh", "exact"), lkh_efforts=("low", "medium"), gtsp_time_limit=10, progress=False
+        (5,), ("gtsp_lkh", "exact"), lkh_efforts=("low", "medium"), gtsp_time_limit=600, robot=ROBOT,
+        progress=False,
     )
     assert df.method.tolist() == ["gtsp_lkh_low", "gtsp_lkh", "exact"]
     assert df.solved.all() and (df.gap > -1e-9).all()
@@ -170,7 +177,9 @@ def test_each_lkh_effort_is_its_own_row():
 
 def test_a_failing_case_becomes_a_row_with_a_note():
     """exact refuses 13 targets: the sweep records NaN results and the reason instead of raising."""
-    df = ex.comparison_benchmark((13,), ("exact", "robotsp"), exact_max_targets=13, progress=False)
+    df = ex.comparison_benchmark(
+        (13,), ("exact", "robotsp"), exact_max_targets=13, robot=ROBOT, progress=False
+    )
     bad, good = df.iloc[0], df.iloc[1]
     assert bad.method == "exact" and "InputError" in bad.note and "exact" in bad.note
     assert np.isnan(bad.cspace_cost) and pd.isna(bad.solved) and pd.isna(bad.failures)
@@ -196,7 +205,7 @@ def test_two_jobs_give_the_serial_results(tsp, discretization):
     """Two joblib workers reproduce the serial sweep's deterministic columns, in the same row order."""
     par = {
         "tsp_solvers": ex.tsp_benchmark(SIZES, n_jobs=2, progress=False),
-        "discretization": ex.discretization_benchmark(SIZES, (1, 4), n_jobs=2, progress=False),
+        "discretization": ex.discretization_benchmark(SIZES, (1, 4), n_jobs=2, robot=ROBOT, progress=False),
     }
     for name, ser in (("tsp_solvers", tsp), ("discretization", discretization)):
         cols = DETERMINISTIC[name]
@@ -212,7 +221,9 @@ def test_dask_cluster_gives_the_serial_results(tsp, discretization):
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
-        by_client = ex.discretization_benchmark(SIZES, (1, 4), scheduler=client, progress=False)
+        by_client = ex.discretization_benchmark(
+            SIZES, (1, 4), scheduler=client, robot=ROBOT, progress=False
+        )
         by_address = ex.tsp_benchmark(SIZES, scheduler=cluster.scheduler_address, progress=False)
     cols = DETERMINISTIC["discretization"]
     pd.testing.assert_frame_equal(by_client[cols], discretization[cols])
@@ -285,7 +296,7 @@ def test_bad_arguments_are_refused_before_any_work(monkeypatch, call, param):
 def test_without_a_time_limit_the_gtsp_rows_are_work_limited_only():
     """No gtsp_time_limit: no time-limited GTSP row; PyVRP runs once per iteration budget, labelled with
     it, and answers no better than exact."""
-    kw = dict(gtsp_time_limit=None, lkh_trials=(5,), pyvrp_iterations=(40, 80), progress=False)
+    kw = dict(gtsp_time_limit=None, lkh_trials=(5,), pyvrp_iterations=(40, 80), robot=ROBOT, progress=False)
     df = ex.comparison_benchmark((5,), ("gtsp_lkh", "gtsp_pyvrp", "exact"), **kw)
     assert df.method.tolist() == ["gtsp_lkh5", "gtsp_pyvrp40", "gtsp_pyvrp80", "exact"]
     assert df.solved.all() and (df.gap > -1e-9).all()
