@@ -477,19 +477,19 @@ def test_viewer_shows_the_cell(tmp_path, panel):
 
 # --------------------------------------------------------------------------- a pipe rack
 def test_pipe_rack_end_to_end(tmp_path):
-    """A pipe rack (three long cylinders, 540 targets on their surfaces, approached along the inward
-    normal) runs end to end with --skip-unreachable: every reachable target planned and visited, the
-    unreachable listed, and robotsp check passes (its clearance of 5 mm keeps motions off the pipes). The
-    CPU time is the bench's (python -m robotsp.bench cell)."""
-    cell, tasks = pipe_rack(tmp_path)
+    """A pipe rack (three long cylinders, 8 rings of 12 targets on each, approached along the inward normal)
+    runs end to end with --skip-unreachable: every reachable target planned and visited, the unreachable
+    listed, and robotsp check passes (its clearance of 5 mm keeps motions off the pipes). The full rack (15
+    rings, 540 targets) and its CPU time are the bench's (python -m robotsp.bench cell)."""
+    cell, tasks = pipe_rack(tmp_path, rings=8)
     t = load_tasks(tasks)
-    assert len(t) >= 500
+    assert len(t) == 3 * 8 * 12
     centre = np.array([(x, z) for x, z in [(0.50, 0.28), (0.52, 0.46), (0.50, 0.64)]])
     radial = t.positions[:, [0, 2]] - centre[np.argmin(np.linalg.norm(t.positions[:, None, [0, 2]] - centre,
                                                                       axis=2), axis=1)]  # fmt: skip
     assert np.allclose(-t.directions[:, [0, 2]], radial / np.linalg.norm(radial, axis=1, keepdims=True))
     d, report = solve_and_check(tmp_path, cell, tasks, "--skip-unreachable")
-    assert d["status"] == "complete" and len(d["order"]) >= 100 and d["skipped"]
+    assert d["status"] == "complete" and len(d["order"]) >= 50 and d["skipped"]
     assert sorted(d["order"] + d["skipped"]) == list(range(len(t)))
     assert "rrt_connect" in {s["kind"] for s in d["segments"]}
     assert "verdict: PASS" in report and f"{len(d['order'])} of {len(d['order'])}" in report

@@ -68,7 +68,9 @@ def metrics(shared):
 
 @pytest.fixture(scope="module")
 def discretization(shared):
-    return shared("discretization", lambda: ex.discretization_benchmark(SIZES, (1, 4), robot=ROBOT, progress=False))
+    return shared(
+        "discretization", lambda: ex.discretization_benchmark(SIZES, (1, 4), robot=ROBOT, progress=False)
+    )
 
 
 @pytest.fixture(scope="module")
