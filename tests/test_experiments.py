@@ -78,7 +78,11 @@ def comparison(shared):
     return shared(
         "comparison",
         lambda: ex.comparison_benchmark(
-            SIZES, ("robotsp", "gtsp_lkh", "exact"), gtsp_time_limit=None, lkh_trials=(20,), robot=ROBOT,
+            SIZES,
+            ("robotsp", "gtsp_lkh", "exact"),
+            gtsp_time_limit=None,
+            lkh_trials=(20,),
+            robot=ROBOT,
             progress=False,
         ),
     )
@@ -170,7 +174,11 @@ def test_each_lkh_effort_is_its_own_row():
     """gtsp_lkh runs once per effort level; non-default levels get their own label, and each answers the
     same instance no better than exact."""
     df = ex.comparison_benchmark(
-        (5,), ("gtsp_lkh", "exact"), lkh_efforts=("low", "medium"), gtsp_time_limit=600, robot=ROBOT,
+        (5,),
+        ("gtsp_lkh", "exact"),
+        lkh_efforts=("low", "medium"),
+        gtsp_time_limit=600,
+        robot=ROBOT,
         progress=False,
     )
     assert df.method.tolist() == ["gtsp_lkh_low", "gtsp_lkh", "exact"]
@@ -223,9 +231,7 @@ def test_dask_cluster_gives_the_serial_results(tsp, discretization):
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
-        by_client = ex.discretization_benchmark(
-            SIZES, (1, 4), scheduler=client, robot=ROBOT, progress=False
-        )
+        by_client = ex.discretization_benchmark(SIZES, (1, 4), scheduler=client, robot=ROBOT, progress=False)
         by_address = ex.tsp_benchmark(SIZES, scheduler=cluster.scheduler_address, progress=False)
     cols = DETERMINISTIC["discretization"]
     pd.testing.assert_frame_equal(by_client[cols], discretization[cols])
