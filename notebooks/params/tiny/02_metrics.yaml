@@ -1,3 +1,4 @@
+# tests/test_notebooks.py: the UR5's cell (a fifth of the paper cell's Step 3 work); the work budgets only
 sizes: [5, 8]
-plan_time: 1.0
+robot: ur5
 n_jobs: 1

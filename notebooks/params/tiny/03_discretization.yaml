@@ -1,4 +1,5 @@
+# tests/test_notebooks.py: the UR5's cell (a fifth of the paper cell's Step 3 work); the work budgets only
 sizes: [5, 8]
+robot: ur5
 divisors: [1, 4]
-plan_time: 1.0
 n_jobs: 1

@@ -1,5 +1,5 @@
+# tests/test_notebooks.py: the work budgets only
 robots: [ur5, panda]
 divisors: [1, 4]
 n: 8
-plan_time: 1.0
 n_jobs: 1
