@@ -1,6 +1,7 @@
 """The paper's baselines as methods on the real robot: same Solution type, valid answers, none beats exact."""
 
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -65,8 +66,9 @@ def test_exact_is_optimal_and_unbeaten(small):
     """exact equals brute force over orders × configurations; no method beats it; GTSP solvers reach it."""
     tasks, problem = small
     opt = _brute_force(problem)
+    unlimited = {"time_limit": math.inf}  # the GTSP solvers on their work budgets alone
     sols = {
-        m: solve(tasks, problem=problem, method=m, **({"time_limit": 20} if m.startswith("gtsp") else {}))
+        m: solve(tasks, problem=problem, method=m, **(unlimited if m.startswith("gtsp") else {}))
         for m in ("exact", "robotsp", "tsp_cspace", "gtsp_lkh", "gtsp_pyvrp")
     }
     assert sols["exact"].cspace_cost == pytest.approx(opt, rel=1e-9)

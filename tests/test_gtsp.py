@@ -133,7 +133,7 @@ def test_lkh_reaches_exact_optimum(seed, n):
     """lkh at high effort finds the exact optimum on small instances (to the integer scaling)."""
     layers, home = instance(seed, n)
     exact = solve_gtsp(layers, home, cost, "exact")
-    r = solve_gtsp(layers, home, cost, "lkh", time_limit=20, effort="high")
+    r = solve_gtsp(layers, home, cost, "lkh", time_limit=math.inf, effort="high")
     check_gtsp_answer(r, layers)
     assert not r.optimal and not r.stopped_by_limit and not r.info["repaired"]
     assert r.cost == pytest.approx(exact.cost, rel=1e-6)
@@ -144,7 +144,7 @@ def test_pyvrp_reaches_exact_optimum(seed, n):
     """pyvrp finds the exact optimum on small instances (including single-configuration targets)."""
     layers, home = instance(seed, n, 1, 4)
     exact = solve_gtsp(layers, home, cost, "exact")
-    r = solve_gtsp(layers, home, cost, "pyvrp", time_limit=10, effort=3000, seed=1)
+    r = solve_gtsp(layers, home, cost, "pyvrp", time_limit=math.inf, effort=3000, seed=1)
     check_gtsp_answer(r, layers)
     assert r.cost == pytest.approx(exact.cost, rel=1e-5)
 
@@ -155,7 +155,7 @@ def test_no_solver_beats_exact(solver):
     for seed in range(20, 24):
         layers, home = instance(seed, 7)
         exact = solve_gtsp(layers, home, cost, "exact")
-        r = solve_gtsp(layers, home, cost, solver, time_limit=5, effort="low", seed=seed)
+        r = solve_gtsp(layers, home, cost, solver, time_limit=math.inf, effort="low", seed=seed)
         check_gtsp_answer(r, layers)
         assert r.cost >= exact.cost - 1e-9
         assert r.cpu_time >= 0 and r.solver == solver
@@ -228,8 +228,8 @@ def test_bad_effort_and_time_limit_raise():
 def test_lkh_is_deterministic_for_a_seed():
     """lkh with the same seed returns the same tour."""
     layers, home = instance(42, 7)
-    a = solve_gtsp(layers, home, cost, "lkh", time_limit=10, effort="low", seed=3)
-    b = solve_gtsp(layers, home, cost, "lkh", time_limit=10, effort="low", seed=3)
+    a = solve_gtsp(layers, home, cost, "lkh", time_limit=math.inf, effort="low", seed=3)
+    b = solve_gtsp(layers, home, cost, "lkh", time_limit=math.inf, effort="low", seed=3)
     assert np.array_equal(a.order, b.order) and np.array_equal(a.choice, b.choice)
 
 

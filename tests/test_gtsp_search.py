@@ -107,12 +107,13 @@ def test_reaches_held_karp_optimum_and_never_goes_below(n):
 @pytest.mark.parametrize("seed", [0, 6, 7])
 def test_reaches_held_karp_optimum_on_the_robot(panel, ur5, seed):
     """Nine panel targets on the UR5 (about 28 configurations each), where RoboTSP and the first descent both
-    stop short: robotsp_plus reaches the Held-Karp optimum within a second of CPU."""
+    stop short: robotsp_plus reaches the Held-Karp optimum within 20 rounds of its search (a work budget, the
+    same answer on any machine)."""
     problem = make_problem(panel.sample(9, seed=seed), ur5)
     L = problem.layers
     opt = solve_gtsp(L.as_list(), problem.home, problem.cost, solver="exact").cost
     r = solve(None, problem=problem)
-    sol = solve(problem.tasks, problem=problem, method="robotsp_plus", time_limit=1.0)
+    sol = solve(problem.tasks, problem=problem, method="robotsp_plus", rounds=20)
     assert r.cspace_cost > opt * (1 + 1e-6)
     assert sol.info["phases"][1][1] > opt * (1 + 1e-6)  # the first local search alone is not enough
     assert sol.cspace_cost == pytest.approx(opt, rel=1e-9)
