@@ -45,6 +45,7 @@ __all__ = [
     "discretization_benchmark",
     "metric_benchmark",
     "robots_benchmark",
+    "seed_benchmark",
     "run_cases",
     "subset",
     "tsp_benchmark",
@@ -339,6 +340,43 @@ def metric_benchmark(
         for m in metrics
     ]
     return _sweep(_metric_case, cases, "metrics", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
+
+
+# -------------------- Step 3: planner seeds
+
+
+def _seed_case(n: int, seed: int, step_size: float, plan_time: float, robot: str) -> dict:
+    problem, _ = _setup(n, 0, step_size, robot)
+    sol = _step3(solve(problem.tasks, problem=problem), problem, seed, plan_time)
+    return _row(sol, n=n, robot=robot, seed=seed)
+
+
+def seed_benchmark(
+    sizes: Sequence[int] = (25, 50),
+    seeds: Sequence[int] = range(5),
+    *,
+    step_size: float = np.pi / 4,
+    plan_time: float | None = None,
+    robot: str = DEFAULT_ROBOT,
+    n_jobs: int = 1,
+    scheduler=None,
+    progress: bool = True,
+) -> pd.DataFrame:
+    """RoboTSP (max_joint_diff) once per planner seed on each subset (``subset`` with seed 0, so only Step 3's
+    randomness changes): n, robot, seed, cspace_cost, execution_time, cpu_time (total, s), failures. Seed 0
+    is the metric and comparison sweeps' own run."""
+    sizes = _check_sizes(sizes)
+    seeds = [validate_seed(k) for k in seeds]
+    if not seeds:
+        raise InputError("seeds: none given")
+    (step_size,) = _check_options(0, n_jobs, robot, step_size=step_size)[1:]
+    plan_time = optional_positive(plan_time, "plan_time")
+    cases = [
+        {"n": n, "seed": k, "step_size": step_size, "plan_time": plan_time, "robot": robot}
+        for n in sizes
+        for k in seeds
+    ]
+    return _sweep(_seed_case, cases, "planner_seeds", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
 
 
 # -------------------- discretisation

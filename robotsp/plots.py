@@ -242,6 +242,30 @@ def metrics(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
     return fig
 
 
+def planner_seeds(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
+    """RoboTSP's task execution time once per planner seed at each subset size (dots), their median (bar)
+    and the paper's RoboTSP run: how much of a difference Step 3's randomness can explain."""
+    _need(df, ("n", "seed", "execution_time"), "planner_seeds")
+    ref = _reference(reference, "comparison")
+    ref = ref[ref["method"] == "robotsp"].set_index("n")["execution_time"] if len(ref) else pd.Series()
+    sizes = sorted(df["n"].unique())
+    fig, (ax,) = _panels(1, width=4.8)
+    for k, n in enumerate(sizes):
+        t = df.loc[df["n"] == n, "execution_time"].to_numpy(float)
+        first = k == 0
+        ax.plot(np.full(len(t), k), t, "o", color="C1", ms=4, alpha=0.7, label="ours, one per seed" * first)
+        ax.plot([k - 0.25, k + 0.25], [np.median(t)] * 2, color="C1", lw=2, label="ours, median" * first)
+        if n in ref.index:
+            ax.plot(k, ref[n], "s", mfc="none", mec="k", ms=7, label=_paper_label() * first)
+    ax.set_xticks(range(len(sizes)), [f"{n} holes" for n in sizes])
+    ax.set_ylim(bottom=0)
+    ax.set_ylabel("task execution time [s]")
+    ax.set_title(f"RoboTSP over {df['seed'].nunique()} planner seeds")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="lower right")
+    return fig
+
+
 # ------------------------------------------------------------------------------------ Table I and Fig. 5
 def _step_order(labels) -> list[str]:
     known = [s for s in STEP_LABELS if s in set(labels)]

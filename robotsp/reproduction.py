@@ -3,7 +3,9 @@ tables of ``make figures``), the difference, whether it is within the tolerance 
 that is not, why — a sentence with the evidence from our own results.
 
 Tolerances are stated per quantity (``TOLERANCES``); a quantity without one (CPU times on another machine
-and implementation, the baselines' tours) is shown for comparison only."""
+and implementation, the baselines' tours) is shown for comparison only. RoboTSP's execution time in the
+comparison is the median over the planner seeds of ``planner_seeds`` where it ran several at that size, and
+the row says so."""
 
 from __future__ import annotations
 
@@ -48,6 +50,19 @@ class Ours:
     metrics: pd.DataFrame
     discretization: pd.DataFrame
     comparison: pd.DataFrame
+    planner_seeds: pd.DataFrame | None = None  # RoboTSP once per planner seed (``seed_benchmark``)
+
+
+def load_ours(results_dir) -> Ours:
+    """Our result tables from ``results_dir`` (``robotsp.results.load_results``); the planner seeds' table
+    where it was written."""
+    from .results import load_results
+
+    seeds = Path(results_dir) / "planner_seeds.csv"
+    return Ours(
+        *(load_results(n, results_dir) for n in ("tsp_solvers", "metrics", "discretization", "comparison")),
+        planner_seeds=load_results("planner_seeds", results_dir) if seeds.is_file() else None,
+    )
 
 
 def _lookup(df: pd.DataFrame, key_col: str, key, n: int, col: str) -> float:
@@ -60,7 +75,19 @@ def _lookup(df: pd.DataFrame, key_col: str, key, n: int, col: str) -> float:
     return float("inf") if np.isnan(v) else v  # a run without a value failed (a leg, or the solver)
 
 
-def _row(study, quantity, variant, n, theirs, ours, why_fn) -> dict:
+def _seed_median(ours: Ours, n: int) -> tuple[float, str] | None:
+    """RoboTSP's median execution time over the planner seeds run at n holes, and a note saying so; None
+    where fewer than two seeds ran. A seed whose run failed counts as infinite."""
+    s = ours.planner_seeds
+    if s is None or not len(s):
+        return None
+    t = s.loc[s["n"] == n, "execution_time"].astype(float).fillna(np.inf).to_numpy()
+    if len(t) < 2:
+        return None
+    return float(np.median(t)), f"ours: the median of {len(t)} planner seeds ({t.min():.1f}–{t.max():.1f} s)"
+
+
+def _row(study, quantity, variant, n, theirs, ours, why_fn, note: str = "") -> dict:
     theirs = float("inf") if np.isnan(theirs) else theirs  # the paper's file has every number; NaN = inf
     tol = TOLERANCES.get((study, f"{quantity}:{variant}"), TOLERANCES.get((study, quantity)))
     diff = (ours - theirs) / theirs if np.isfinite(theirs) and np.isfinite(ours) and theirs else float("nan")
@@ -73,6 +100,7 @@ def _row(study, quantity, variant, n, theirs, ours, why_fn) -> dict:
     else:
         within = "yes" if abs(diff) <= tol else "no"
     why = why_fn(study, quantity, variant, n, theirs, ours) if within == "no" else ""
+    why = "; ".join(w for w in (note, why) if w)
     values = (study, quantity, variant, n, theirs, ours, diff, tol, within, why)
     return dict(zip(COLUMNS, values, strict=True))
 
@@ -102,8 +130,9 @@ def rows(ours: Ours, why_fn=None) -> pd.DataFrame:
     for r in paper.comparison().itertuples():
         for q in ("cpu_time", "cspace_cost", "execution_time"):
             v = _lookup(ours.comparison, "method", OUR_METHOD[r.method], r.n, q)
-            theirs = getattr(r, q)
-            out.append(_row("comparison", q, r.method, r.n, theirs, v, why_fn))
+            median = _seed_median(ours, r.n) if (r.method, q) == ("robotsp", "execution_time") else None
+            v, note = median if median else (v, "")
+            out.append(_row("comparison", q, r.method, r.n, getattr(r, q), v, why_fn, note))
     df = pd.DataFrame(out, columns=COLUMNS)
     return df
 
@@ -199,7 +228,9 @@ def markdown(df: pd.DataFrame, provenance_line: str = "") -> str:
         "figures`. Subsets: the authors' own draws (`robotsp.paper.subsets`); the TSP study uses the first n "
         "holes as the paper did. Configuration counts compare the paper's Step 2 graph nodes, which count "
         "the home twice, with ours plus those two. A blank *within* is a number compared, not judged (CPU "
-        "times on another machine and implementation; the baselines).",
+        "times on another machine and implementation; the baselines). Where RoboTSP ran once per planner "
+        "seed (`data/results/planner_seeds.csv`), its comparison execution time is the median, as its row "
+        "says.",
         "",
     ]
     if provenance_line:

@@ -17,6 +17,8 @@ COLUMNS: dict[str, dict[str, str]] = {
     "metrics": {"n": "int64", "robot": "str", "metric": "str", "cpu_time": "float64",
                 "cspace_cost": "float64", "execution_time": "float64", "failures": "Int64",
                 "num_configurations": "Int64", "note": "str"},
+    "planner_seeds": {"n": "int64", "robot": "str", "seed": "int64", "cspace_cost": "float64",
+                      "execution_time": "float64", "cpu_time": "float64", "failures": "Int64", "note": "str"},
     "discretization": {"n": "int64", "robot": "str", "step_label": "str", "step": "float64",
                        "num_configurations": "Int64", "cpu_time": "float64", "execution_time": "float64",
                        "note": "str"},

@@ -153,6 +153,16 @@ def test_every_metric_and_method_sees_the_same_subsets(metrics, discretization, 
     np.testing.assert_allclose(mjd, robotsp)
 
 
+def test_planner_seeds_keep_the_subset_and_seed_0_is_the_metric_sweeps_run(metrics):
+    """seed_benchmark varies Step 3's seed alone: the same subset (equal configuration counts are implied by
+    an equal C-space cost at seed 0), seed 0 equal to the metric sweep's max_joint_diff run, one row per seed."""
+    df = ex.seed_benchmark((5,), (0, 1), robot=ROBOT, progress=False)
+    assert list(df.columns) == list(results.COLUMNS["planner_seeds"]) and df.seed.tolist() == [0, 1]
+    mine = metrics[(metrics.metric == "max_joint_diff") & (metrics.n == 5)].iloc[0]
+    assert df.execution_time[0] == mine.execution_time and df.cspace_cost[0] == mine.cspace_cost
+    assert df.execution_time.notna().all() and (df.failures == 0).all()
+
+
 def test_comparison_gap_against_exact(comparison):
     """The exact RTSP is optimal: its gap is 0 and no other method beats it; all methods solved and ran."""
     assert (comparison[comparison.method == "exact"].gap == 0).all()
@@ -285,6 +295,9 @@ def test_relative_results_dirs_are_under_the_project_root(tmp_path, monkeypatch,
         (lambda: ex.metric_benchmark((5,), n_jobs=1.5), "n_jobs"),
         (lambda: ex.discretization_benchmark((5,), n_jobs=0), "n_jobs"),
         (lambda: ex.comparison_benchmark((5,), n_jobs=0), "n_jobs"),
+        (lambda: ex.seed_benchmark((5,), ()), "seeds"),
+        (lambda: ex.seed_benchmark((5,), (0, -1)), "seed"),
+        (lambda: ex.seed_benchmark((5,), plan_time=-1), "plan_time"),
         (lambda: results.save_results(pd.DataFrame(), "../x"), "name"),
     ],
 )

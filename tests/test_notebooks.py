@@ -23,8 +23,11 @@ PAPER_NOTEBOOKS = {
         [],
     ),
     "02_metrics": (
-        {"metrics": ["n", "metric", "cpu_time", "cspace_cost", "execution_time", "failures"]},
-        ["metrics"],
+        {
+            "metrics": ["n", "metric", "cpu_time", "cspace_cost", "execution_time", "failures"],
+            "planner_seeds": ["n", "seed", "cspace_cost", "execution_time", "cpu_time"],
+        },
+        ["metrics", "planner_seeds"],
         [],
     ),
     "03_discretization": (
@@ -73,6 +76,7 @@ FILLED = {
     "illustrations": ["y", "z"],
     "robots": ["num_configurations", "cspace_cost"],
     "comparison_anytime": ["time", "cost"],
+    "planner_seeds": ["execution_time", "cspace_cost"],
     "illustrations_graph": ["node"],
 }
 

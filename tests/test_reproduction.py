@@ -110,3 +110,27 @@ def test_a_cspace_cost_outside_names_how_far_each_is_above_its_best_tour():
     assert "+50% above the best tour we found at 25 holes (11.00)" in bad["cspace_cost"]
     assert "the paper's +28% above its best (10.75)" in bad["cspace_cost"]
     assert "euclidean 20.1 s" in bad["execution_time"] and "max_joint_diff 19.7 s" in bad["execution_time"]
+
+
+def test_robotsps_execution_time_is_the_median_of_its_planner_seeds_and_says_so():
+    """With RoboTSP run once per planner seed at 50 holes, the comparison's execution time there is their
+    median (hand-computed: the middle of five), judged as such and stated in the row; other sizes keep the
+    comparison's own value and say nothing."""
+    ours = _ours_equal_to_the_paper()
+    theirs = paper.value("comparison", 50, "robotsp", "execution_time")
+    c = ours.comparison.copy()
+    c.loc[(c["method"] == "robotsp") & (c["n"] == 50), "execution_time"] = theirs * 0.5  # seed 0 alone: out
+    times = [theirs * f for f in (0.5, 0.97, 1.02, 1.3, np.nan)]  # a failed seed counts as infinite
+    seeds = pd.DataFrame({"n": 50, "seed": range(5), "execution_time": times})
+    df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, ours.metrics, ours.discretization, c, seeds))
+    ex = df[(df["quantity"] == "execution_time") & (df["variant"] == "robotsp")].set_index("n")
+    assert ex.loc[50, "ours"] == pytest.approx(theirs * 1.02) and ex.loc[50, "within"] == "yes"
+    assert ex.loc[50, "why"].startswith("ours: the median of 5 planner seeds")
+    assert (ex.drop(index=50)["why"] == "").all() and (ex.drop(index=50)["within"] == "yes").all()
+    df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, ours.metrics, ours.discretization, c))
+    assert (
+        df[(df["quantity"] == "execution_time") & (df["variant"] == "robotsp") & (df["n"] == 50)].iloc[0][
+            "within"
+        ]
+        == "no"
+    )

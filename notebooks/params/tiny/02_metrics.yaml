@@ -2,3 +2,5 @@
 sizes: [5, 8]
 robot: ur5
 n_jobs: 1
+seed_sizes: [5]
+planner_seeds: [0, 1]
