@@ -243,11 +243,14 @@ def metrics(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
 
 
 def planner_seeds(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
-    """RoboTSP's task execution time once per planner seed at each subset size (dots), their median (bar)
-    and the paper's RoboTSP run: how much of a difference Step 3's randomness can explain."""
+    """RoboTSP's task execution time once per planner seed at each subset size (dots), their median (bar),
+    the paper's RoboTSP run and its runs under its three metrics (the same Step 3, its own spread): how much
+    of a difference Step 3's randomness can explain. ``reference``: the paper's comparison table (an empty
+    one draws none of the paper's values)."""
     _need(df, ("n", "seed", "execution_time"), "planner_seeds")
     ref = _reference(reference, "comparison")
     ref = ref[ref["method"] == "robotsp"].set_index("n")["execution_time"] if len(ref) else pd.Series()
+    runs = _reference(None if reference is None else reference.iloc[:0], "metrics")
     sizes = sorted(df["n"].unique())
     fig, (ax,) = _panels(1, width=4.8)
     for k, n in enumerate(sizes):
@@ -257,6 +260,9 @@ def planner_seeds(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Fi
         ax.plot([k - 0.25, k + 0.25], [np.median(t)] * 2, color="C1", lw=2, label="ours, median" * first)
         if n in ref.index:
             ax.plot(k, ref[n], "s", mfc="none", mec="k", ms=7, label=_paper_label() * first)
+        other = runs.loc[runs["n"] == n, "execution_time"] if len(runs) else []
+        ax.plot(np.full(len(other), k + 0.12), other, "^", mfc="none", mec="0.5", ms=6,
+                label="paper, its three metrics' runs" * first)  # fmt: skip
     ax.set_xticks(range(len(sizes)), [f"{n} holes" for n in sizes])
     ax.set_ylim(bottom=0)
     ax.set_ylabel("task execution time [s]")

@@ -295,3 +295,21 @@ def test_every_notebook_opens_with_its_run_times():
         lines = "".join(first["source"]).split("\n")
         assert first["cell_type"] == "markdown" and lines[0].startswith("# "), path.name
         assert line.fullmatch(lines[2]), (path.name, lines[2])
+
+
+def test_the_stated_run_times_match_the_committed_full_run():
+    """Each notebook's stated full-size run time is that of the committed full run: within half (plus 30 s of
+    kernel start and plotting) of the longest wall time its result sidecars record (data/results/*.json, each
+    from the notebook's start to that table's save); a stale line fails."""
+    stated = {}
+    for path in sorted((REPO_ROOT / "notebooks").glob("*.ipynb")):
+        line = "".join(json.loads(path.read_text())["cells"][0]["source"]).split("\n")[2]
+        m = re.search(r"about (?:(\d+) min )?(\d+) s at full size", line)
+        stated[path.stem] = 60 * int(m.group(1) or 0) + int(m.group(2))
+    measured: dict[str, float] = {}
+    for path in (REPO_ROOT / "data" / "results").glob("*.json"):
+        side = json.loads(path.read_text())
+        measured[side["notebook"]] = max(measured.get(side["notebook"], 0.0), float(side["wall_time"]))
+    assert set(measured) <= set(stated) and len(measured) >= 6
+    for name, wall in measured.items():
+        assert wall <= 1.5 * stated[name] + 30 and stated[name] <= 1.5 * wall + 30, (name, stated[name], wall)

@@ -154,8 +154,8 @@ def test_every_metric_and_method_sees_the_same_subsets(metrics, discretization, 
 
 
 def test_planner_seeds_keep_the_subset_and_seed_0_is_the_metric_sweeps_run(metrics):
-    """seed_benchmark varies Step 3's seed alone: the same subset (equal configuration counts are implied by
-    an equal C-space cost at seed 0), seed 0 equal to the metric sweep's max_joint_diff run, one row per seed."""
+    """seed_benchmark varies Step 3's seed alone, on the same subset: seed 0 equals the metric sweep's
+    max_joint_diff run, one row per seed."""
     df = ex.seed_benchmark((5,), (0, 1), robot=ROBOT, progress=False)
     assert list(df.columns) == list(results.COLUMNS["planner_seeds"]) and df.seed.tolist() == [0, 1]
     mine = metrics[(metrics.metric == "max_joint_diff") & (metrics.n == 5)].iloc[0]

@@ -356,3 +356,24 @@ def test_work_limited_variants_are_named_by_their_budget():
     assert plots.display_name("robotsp") == "RoboTSP"
     assert plots.display_name("robotsp7") == "robotsp7"
     assert plots._color("gtsp_pyvrp5000", 0) == plots.COLORS["gtsp_pyvrp"]
+
+
+def test_planner_seeds_draws_each_seed_its_median_and_the_papers_runs():
+    """One dot per seed and a median bar per size, at that median; the paper's RoboTSP run and its three
+    metrics' runs where it has that size (50 holes), none for an empty reference."""
+    times = [29.1, 29.6, 29.3, 40.0, 20.0, 20.4, 21.3, 20.2, 20.5, 20.1]
+    df = pd.DataFrame({"n": [50] * 5 + [25] * 5, "seed": list(range(5)) * 2, "execution_time": times})
+    (ax,) = plots.planner_seeds(df).axes
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    medians = [line.get_ydata()[0] for line in ax.get_lines() if line.get_linestyle() == "-"]
+    assert medians == [20.4, 29.3]  # hand-computed: the middle of each five, 25 holes first
+    assert len(lines["ours, one per seed"].get_ydata()) == 5
+    paper_run = paper.value("comparison", 50, "robotsp", "execution_time")
+    assert any(
+        np.isclose(line.get_ydata(), paper_run).any() for line in ax.get_lines() if line.get_marker() == "s"
+    )
+    assert sum(len(line.get_ydata()) for line in ax.get_lines() if line.get_marker() == "^") == 6
+    (ax,) = plots.planner_seeds(df, pd.DataFrame()).axes
+    assert not sum(len(line.get_ydata()) for line in ax.get_lines() if line.get_marker() in ("s", "^"))
+    with pytest.raises(InputError, match="execution_time"):
+        plots.planner_seeds(df.drop(columns="execution_time"))
