@@ -369,7 +369,7 @@ def seed_benchmark(
     seeds = [validate_seed(k) for k in seeds]
     if not seeds:
         raise InputError("seeds: none given")
-    (step_size,) = _check_options(0, n_jobs, robot, step_size=step_size)[1:]
+    _, step_size = _check_options(0, n_jobs, robot, step_size=step_size)
     plan_time = optional_positive(plan_time, "plan_time")
     cases = [
         {"n": n, "seed": k, "step_size": step_size, "plan_time": plan_time, "robot": robot}
