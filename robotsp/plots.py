@@ -242,15 +242,17 @@ def metrics(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
     return fig
 
 
-def planner_seeds(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figure:
+def planner_seeds(
+    df: pd.DataFrame, reference: pd.DataFrame | None = None, runs: pd.DataFrame | None = None
+) -> Figure:
     """RoboTSP's task execution time once per planner seed at each subset size (dots), their median (bar),
     the paper's RoboTSP run and its runs under its three metrics (the same Step 3, its own spread): how much
-    of a difference Step 3's randomness can explain. ``reference``: the paper's comparison table (an empty
-    one draws none of the paper's values)."""
+    of a difference Step 3's randomness can explain. ``reference`` and ``runs``: the paper's comparison and
+    metric tables (default: robotsp.paper's; an empty one draws none)."""
     _need(df, ("n", "seed", "execution_time"), "planner_seeds")
     ref = _reference(reference, "comparison")
     ref = ref[ref["method"] == "robotsp"].set_index("n")["execution_time"] if len(ref) else pd.Series()
-    runs = _reference(None if reference is None else reference.iloc[:0], "metrics")
+    runs = _reference(runs, "metrics")
     sizes = sorted(df["n"].unique())
     fig, (ax,) = _panels(1, width=4.8)
     for k, n in enumerate(sizes):

@@ -360,7 +360,7 @@ def test_work_limited_variants_are_named_by_their_budget():
 
 def test_planner_seeds_draws_each_seed_its_median_and_the_papers_runs():
     """One dot per seed and a median bar per size, at that median; the paper's RoboTSP run and its three
-    metrics' runs where it has that size (50 holes), none for an empty reference."""
+    metrics' runs where it has that size (50 holes), none for empty references."""
     times = [29.1, 29.6, 29.3, 40.0, 20.0, 20.4, 21.3, 20.2, 20.5, 20.1]
     df = pd.DataFrame({"n": [50] * 5 + [25] * 5, "seed": list(range(5)) * 2, "execution_time": times})
     (ax,) = plots.planner_seeds(df).axes
@@ -373,7 +373,7 @@ def test_planner_seeds_draws_each_seed_its_median_and_the_papers_runs():
         np.isclose(line.get_ydata(), paper_run).any() for line in ax.get_lines() if line.get_marker() == "s"
     )
     assert sum(len(line.get_ydata()) for line in ax.get_lines() if line.get_marker() == "^") == 6
-    (ax,) = plots.planner_seeds(df, pd.DataFrame()).axes
+    (ax,) = plots.planner_seeds(df, pd.DataFrame(), pd.DataFrame()).axes
     assert not sum(len(line.get_ydata()) for line in ax.get_lines() if line.get_marker() in ("s", "^"))
     with pytest.raises(InputError, match="execution_time"):
         plots.planner_seeds(df.drop(columns="execution_time"))
