@@ -7,11 +7,13 @@ itself, since Pinocchio/coal objects should not travel between processes."""
 from __future__ import annotations
 
 import importlib
+import itertools
 import math
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import replace
 from functools import cache, lru_cache
 from numbers import Integral, Real
+from typing import TypedDict, Unpack
 
 import joblib
 import numpy as np
@@ -47,6 +49,8 @@ __all__ = [
     "robots_benchmark",
     "seed_benchmark",
     "run_cases",
+    "Step3Run",
+    "SweepRun",
     "subset",
     "tsp_benchmark",
 ]
@@ -126,9 +130,48 @@ def _check_n_jobs(n_jobs) -> None:
         raise InputError(f"n_jobs must be a non-zero integer (-1 = all cores), got {n_jobs!r}")
 
 
-def _sweep(fn, cases: list[dict], name: str, *, n_jobs: int, scheduler, progress: bool) -> pd.DataFrame:
-    """The cases run, as result ``name``'s frame; a ``divisor`` column becomes ``step`` and ``step_label``."""
-    df = run_cases(fn, cases, n_jobs=n_jobs, scheduler=scheduler, desc=name, progress=progress)
+class SweepRun(TypedDict, total=False):
+    """How a sweep runs (keywords of every ``*_benchmark``): ``n_jobs`` worker processes (default 1; -1: all
+    cores), or ``scheduler`` (a dask.distributed address, Cluster or Client, see ``run_cases``);
+    ``progress``: a progress bar (default True)."""
+
+    n_jobs: int
+    scheduler: object
+    progress: bool
+
+
+class Step3Run(SweepRun, total=False):
+    """``SweepRun`` and the Step 3 sweeps' settings: ``robot`` (a ``ROBOTS`` name; default the paper's arm)
+    and ``plan_time`` (an optional wall-clock cap per leg in seconds on top of the planner's work budget)."""
+
+    plan_time: float | None
+    robot: str
+
+
+def _step3_run(run: Step3Run) -> tuple[dict, SweepRun]:
+    """The Step 3 settings of ``run`` checked ({"plan_time", "robot"}), and the rest of it."""
+    rest: dict = dict(run)
+    robot = str(rest.pop("robot", DEFAULT_ROBOT))
+    ROBOTS.get(robot)
+    settings = {"plan_time": optional_positive(rest.pop("plan_time", None), "plan_time"), "robot": robot}
+    return settings, SweepRun(**rest)
+
+
+def _grid(axes: dict[str, Sequence], **fixed) -> list[dict]:
+    """One case per combination of the ``axes`` values (the first axis outermost), each with ``fixed``."""
+    return [{**dict(zip(axes, values)), **fixed} for values in itertools.product(*axes.values())]
+
+
+def _sweep(fn, cases: list[dict], name: str, run: SweepRun) -> pd.DataFrame:
+    """The cases run as ``run`` says, as result ``name``'s frame; a ``divisor`` column becomes ``step`` and
+    ``step_label``."""
+    unknown = sorted(set(run) - set(SweepRun.__annotations__))
+    if unknown:
+        raise InputError(
+            f"unknown option {unknown[0]!r}; a sweep takes {', '.join(SweepRun.__annotations__)}"
+        )
+    _check_n_jobs(run.get("n_jobs", 1))
+    df = run_cases(fn, cases, desc=name, **run)
     if "divisor" in df:
         df["step"] = np.pi / df["divisor"]
         df["step_label"] = df["divisor"].map(step_label)
@@ -212,15 +255,6 @@ def _check_names(names, registry, param: str) -> tuple[str, ...]:
     return names
 
 
-def _check_options(seed, n_jobs, robot: str | None = None, **positives) -> tuple:
-    """The options every sweep takes, checked: the seed and each of ``positives`` (returned in that order),
-    n_jobs and the robot's name."""
-    _check_n_jobs(n_jobs)
-    if robot is not None:
-        ROBOTS.get(robot)
-    return validate_seed(seed), *(positive(v, k) for k, v in positives.items())
-
-
 def _check_divisors(divisors) -> tuple[int, ...]:
     divisors = tuple(divisors)
     if not divisors:
@@ -260,17 +294,14 @@ def tsp_benchmark(
     solvers: Sequence[str] = ("exact", "two_opt", "rnn", "lkh"),
     *,
     time_limit: float | None = None,
-    n_jobs: int = 1,
-    scheduler=None,
-    progress: bool = True,
+    **run: Unpack[SweepRun],
 ) -> pd.DataFrame:
     """Step 1 TSP solvers on the first n holes of the panel (as in the paper, no home node):
     n, solver, cost (m), cpu_time (s), optimal, bound, gap = cost / exact cost at that n − 1."""
     sizes, solvers = _check_sizes(sizes), _check_names(solvers, TSP_SOLVERS, "solvers")
     time_limit = optional_positive(time_limit, "time_limit")
-    _check_n_jobs(n_jobs)
-    cases = [{"n": n, "solver": s, "time_limit": time_limit} for n in sizes for s in solvers]
-    df = _sweep(_tsp_case, cases, "tsp_solvers", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
+    cases = _grid({"n": sizes, "solver": solvers}, time_limit=time_limit)
+    df = _sweep(_tsp_case, cases, "tsp_solvers", run)
     df["gap"] = gap(df, "solver", "exact", "cost")
     return df
 
@@ -322,24 +353,16 @@ def metric_benchmark(
     *,
     step_size: float = np.pi / 4,
     seed: int = 0,
-    plan_time: float | None = None,
-    robot: str = DEFAULT_ROBOT,
-    n_jobs: int = 1,
-    scheduler=None,
-    progress: bool = True,
+    **run: Unpack[Step3Run],
 ) -> pd.DataFrame:
     """RoboTSP with each configuration-space metric on the same subsets (``subset``): n, metric,
     cpu_time (Step 2: edge costs + DP, s), cspace_cost (in that metric), execution_time (Step 3, s; NaN if a
     leg failed), failures, num_configurations."""
     sizes, metrics = _check_sizes(sizes), _check_names(metrics, METRICS, "metrics")
-    seed, step_size = _check_options(seed, n_jobs, robot, step_size=step_size)
-    plan_time = optional_positive(plan_time, "plan_time")
-    cases = [
-        {"n": n, "metric": m, "step_size": step_size, "seed": seed, "plan_time": plan_time, "robot": robot}
-        for n in sizes
-        for m in metrics
-    ]
-    return _sweep(_metric_case, cases, "metrics", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
+    seed, step_size = validate_seed(seed), positive(step_size, "step_size")
+    settings, sweep = _step3_run(run)
+    cases = _grid({"n": sizes, "metric": metrics}, step_size=step_size, seed=seed, **settings)
+    return _sweep(_metric_case, cases, "metrics", sweep)
 
 
 # -------------------- Step 3: planner seeds
@@ -356,11 +379,7 @@ def seed_benchmark(
     seeds: Sequence[int] = range(5),
     *,
     step_size: float = np.pi / 4,
-    plan_time: float | None = None,
-    robot: str = DEFAULT_ROBOT,
-    n_jobs: int = 1,
-    scheduler=None,
-    progress: bool = True,
+    **run: Unpack[Step3Run],
 ) -> pd.DataFrame:
     """RoboTSP (max_joint_diff) once per planner seed on each subset (``subset`` with seed 0, so only Step 3's
     randomness changes): n, robot, seed, cspace_cost, execution_time, cpu_time (total, s), failures. Seed 0
@@ -369,14 +388,10 @@ def seed_benchmark(
     seeds = [validate_seed(k) for k in seeds]
     if not seeds:
         raise InputError("seeds: none given")
-    _, step_size = _check_options(0, n_jobs, robot, step_size=step_size)
-    plan_time = optional_positive(plan_time, "plan_time")
-    cases = [
-        {"n": n, "seed": k, "step_size": step_size, "plan_time": plan_time, "robot": robot}
-        for n in sizes
-        for k in seeds
-    ]
-    return _sweep(_seed_case, cases, "planner_seeds", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
+    step_size = positive(step_size, "step_size")
+    settings, sweep = _step3_run(run)
+    cases = _grid({"n": sizes, "seed": seeds}, step_size=step_size, **settings)
+    return _sweep(_seed_case, cases, "planner_seeds", sweep)
 
 
 # -------------------- discretisation
@@ -394,24 +409,15 @@ def discretization_benchmark(
     divisors: Sequence[int] = DIVISORS,
     *,
     seed: int = 0,
-    plan_time: float | None = None,
-    robot: str = DEFAULT_ROBOT,
-    n_jobs: int = 1,
-    scheduler=None,
-    progress: bool = True,
+    **run: Unpack[Step3Run],
 ) -> pd.DataFrame:
     """RoboTSP at free-DoF steps π / divisor on the same subsets (``subset``): n, step_label, step (rad),
     num_configurations (Table I), cpu_time (Steps 1–3 incl. IK, s), execution_time (s; NaN if a leg
     failed)."""
     sizes, divisors = _check_sizes(sizes), _check_divisors(divisors)
-    (seed,) = _check_options(seed, n_jobs, robot)
-    plan_time = optional_positive(plan_time, "plan_time")
-    cases = [
-        {"n": n, "divisor": d, "seed": seed, "plan_time": plan_time, "robot": robot}
-        for n in sizes
-        for d in divisors
-    ]
-    return _sweep(_step_case, cases, "discretization", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
+    settings, sweep = _step3_run(run)
+    cases = _grid({"n": sizes, "divisor": divisors}, seed=validate_seed(seed), **settings)
+    return _sweep(_step_case, cases, "discretization", sweep)
 
 
 # -------------------- comparison
@@ -438,11 +444,7 @@ def comparison_benchmark(
     plus_rounds: int | None = None,
     exact_max_targets: int = 10,
     seed: int = 0,
-    plan_time: float | None = None,
-    robot: str = DEFAULT_ROBOT,
-    n_jobs: int = 1,
-    scheduler=None,
-    progress: bool = True,
+    **run: Unpack[Step3Run],
 ) -> pd.DataFrame:
     """Every method at π/4 on the same subsets (``subset``): n, method, cpu_time (total, s), cspace_cost
     (NaN when unsolved), execution_time (s), failures, solved, stopped_by_limit, gap = cspace_cost / exact's
@@ -456,9 +458,9 @@ def comparison_benchmark(
     ``gtsp_lkh`` once per effort level of ``lkh_efforts`` (a level other than "medium" labelled
     ``gtsp_lkh_<level>``) and ``gtsp_pyvrp``."""
     sizes, methods = _check_sizes(sizes), _check_names(methods, METHODS, "methods")
-    (seed,) = _check_options(seed, n_jobs, robot)
+    seed = validate_seed(seed)
+    settings, sweep = _step3_run(run)
     gtsp_time_limit = optional_positive(gtsp_time_limit, "gtsp_time_limit")
-    plan_time = optional_positive(plan_time, "plan_time")
     if (
         isinstance(exact_max_targets, bool)
         or not isinstance(exact_max_targets, Integral)
@@ -479,21 +481,13 @@ def comparison_benchmark(
                           everywhere)],
     }  # fmt: skip
     cases = [
-        {
-            "n": n,
-            "method": label or m,
-            "seed": seed,
-            "plan_time": plan_time,
-            "options": opts,
-            "solver": m,
-            "robot": robot,
-        }
+        {"n": n, "method": label or m, "seed": seed, "options": opts, "solver": m, **settings}
         for n in sizes
         for m in methods
         for opts, label, largest in variants.get(m, [({}, None, everywhere)])
         if n <= largest
     ]
-    df = _sweep(_comparison_case, cases, "comparison", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
+    df = _sweep(_comparison_case, cases, "comparison", sweep)
     df["gap"] = gap(df, "method", "exact", "cspace_cost")
     return df
 
@@ -526,9 +520,7 @@ def robots_benchmark(
     n: int = 245,
     seed: int = 0,
     plan_time: float | None = None,
-    n_jobs: int = 1,
-    scheduler=None,
-    progress: bool = True,
+    **run: Unpack[SweepRun],
 ) -> pd.DataFrame:
     """RoboTSP on ``n`` holes (all 245 by default; else the seeded subset) for each robot at each free-DoF
     step π / divisor: n, robot, step_label, step,
@@ -536,15 +528,10 @@ def robots_benchmark(
     NaN if a leg failed), cpu_time (Steps 1–3 incl. IK, s), failures."""
     robots = _check_names(robots, ROBOTS, "robots")
     divisors = _check_divisors(divisors)
-    (seed,) = _check_options(seed, n_jobs)
     plan_time = optional_positive(plan_time, "plan_time")
     (n,) = _check_sizes((n,))
-    cases = [
-        {"robot": r, "divisor": d, "n": n, "seed": seed, "plan_time": plan_time}
-        for r in robots
-        for d in divisors
-    ]
-    return _sweep(_step_case, cases, "robots", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
+    cases = _grid({"robot": robots, "divisor": divisors}, n=n, seed=validate_seed(seed), plan_time=plan_time)
+    return _sweep(_step_case, cases, "robots", run)
 
 
 # -------------------- anytime curves
@@ -571,16 +558,14 @@ def anytime_benchmark(
     time_limit: float = 30.0,
     seed: int = 0,
     robot: str = DEFAULT_ROBOT,
-    n_jobs: int = 1,
-    scheduler=None,
-    progress: bool = True,
+    **run: Unpack[SweepRun],
 ) -> pd.DataFrame:
     """Best C-space cost found so far against the solver's time, for each method given ``time_limit``
     seconds (robotsp_plus: CPU, Steps 1–2 included; the GTSP solvers: their wall clock, single-threaded),
     at π/4 on the subsets of ``subset``: n, robot, method, time (s), cost — one row per improvement."""
     sizes = _check_sizes(sizes)
     methods = _check_names(methods, METHODS, "methods")
-    seed, time_limit = _check_options(seed, n_jobs, robot, time_limit=time_limit)
-    cases = [{"n": n, "method": m, "seed": seed, "time_limit": time_limit, "robot": robot}
-             for n in sizes for m in methods]  # fmt: skip
-    return _sweep(_anytime_case, cases, "anytime", n_jobs=n_jobs, scheduler=scheduler, progress=progress)
+    ROBOTS.get(robot)
+    seed, time_limit = validate_seed(seed), positive(time_limit, "time_limit")
+    cases = _grid({"n": sizes, "method": methods}, seed=seed, time_limit=time_limit, robot=robot)
+    return _sweep(_anytime_case, cases, "anytime", run)

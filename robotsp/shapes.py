@@ -145,9 +145,11 @@ def mesh_arrays(path, scale=(1.0, 1.0, 1.0)) -> tuple[np.ndarray, np.ndarray]:
     return vertices * np.asarray(scale, dtype=float), faces
 
 
-def bvh_model(vertices: np.ndarray, faces: np.ndarray) -> coal.BVHModelOBBRSS:
-    """A coal triangle mesh (BVH) from vertex and face arrays."""
-    bvh = coal.BVHModelOBBRSS()
+def bvh_model(vertices: np.ndarray, faces: np.ndarray) -> coal.BVHModelOBB:
+    """A coal triangle mesh (BVH) from vertex and face arrays. Its bounding volumes are OBBs: against the
+    arm's convex links they cull as well as OBBRSS at a third less time per check (the paper cell's jig),
+    and which volumes a tree uses never changes an answer, only how fast the triangles are reached."""
+    bvh = coal.BVHModelOBB()
     bvh.beginModel(len(faces), len(vertices))
     bvh.addVertices(np.ascontiguousarray(vertices, dtype=float))
     bvh.addTriangles(np.ascontiguousarray(faces, dtype=np.int64))

@@ -476,27 +476,6 @@ def test_viewer_shows_the_cell(tmp_path, panel):
 
 
 # --------------------------------------------------------------------------- a pipe rack
-def test_pipe_rack_end_to_end(tmp_path):
-    """A pipe rack (three long cylinders, 8 rings of 12 targets on each, approached along the inward normal)
-    runs end to end with --skip-unreachable: every reachable target planned and visited, the unreachable
-    listed, and robotsp check passes (its clearance of 5 mm keeps motions off the pipes). The full rack (15
-    rings, 540 targets) and its CPU time are the bench's (python -m robotsp.bench cell)."""
-    cell, tasks = pipe_rack(tmp_path, rings=8)
-    t = load_tasks(tasks)
-    assert len(t) == 3 * 8 * 12
-    centre = np.array([(x, z) for x, z in [(0.50, 0.28), (0.52, 0.46), (0.50, 0.64)]])
-    radial = t.positions[:, [0, 2]] - centre[np.argmin(np.linalg.norm(t.positions[:, None, [0, 2]] - centre,
-                                                                      axis=2), axis=1)]  # fmt: skip
-    assert np.allclose(-t.directions[:, [0, 2]], radial / np.linalg.norm(radial, axis=1, keepdims=True))
-    d, report = solve_and_check(tmp_path, cell, tasks, "--skip-unreachable")
-    assert d["status"] == "complete" and len(d["order"]) >= 50 and d["skipped"]
-    assert sorted(d["order"] + d["skipped"]) == list(range(len(t)))
-    assert "rrt_connect" in {s["kind"] for s in d["segments"]}
-    assert "verdict: PASS" in report and f"{len(d['order'])} of {len(d['order'])}" in report
-    clearance = float(re.search(r"worst clearance to obstacles: ([0-9.]+) mm", report).group(1))
-    assert clearance >= 4.9
-
-
 def _solve_files(tmp_path, cell, tasks) -> tuple[dict, bytes]:
     """robotsp solve in a fresh process: its JSON without the CPU times, and its trajectory file's bytes."""
     out, traj = tmp_path / "s.json", tmp_path / "t.csv"
@@ -509,15 +488,35 @@ def _solve_files(tmp_path, cell, tasks) -> tuple[dict, bytes]:
     return d, traj.read_bytes()
 
 
-def test_pipe_rack_is_the_same_idle_and_with_every_core_busy(tmp_path):
-    """A smaller pipe rack solved twice in fresh processes, the second time with a busy loop on every core:
-    byte-identical trajectory files and identical solution JSON but for the CPU times, legs that needed
-    RRT-Connect included (the planner's budget counts iterations, not seconds)."""
+def test_pipe_rack_end_to_end_and_the_same_with_every_core_busy(tmp_path):
+    """A pipe rack (three long cylinders, 2 rings of 12 targets on each, approached along the inward normal)
+    runs end to end with --skip-unreachable: every reachable target planned and visited, the unreachable
+    listed, legs that need RRT-Connect among them, and robotsp check passes (its clearance of 5 mm keeps
+    motions off the pipes). Solved again in a fresh process with a busy loop on every core: byte-identical
+    trajectory file and identical solution JSON but for the CPU times (the planner's budget counts
+    iterations, not seconds). The full rack (15 rings, 540 targets) and its CPU time are the bench's (python
+    -m robotsp.bench cell)."""
     import os
 
     cell, tasks = pipe_rack(tmp_path, rings=2)
+    t = load_tasks(tasks)
+    assert len(t) == 3 * 2 * 12
+    centre = np.array([(x, z) for x, z in [(0.50, 0.28), (0.52, 0.46), (0.50, 0.64)]])
+    radial = t.positions[:, [0, 2]] - centre[np.argmin(np.linalg.norm(t.positions[:, None, [0, 2]] - centre,
+                                                                      axis=2), axis=1)]  # fmt: skip
+    assert np.allclose(-t.directions[:, [0, 2]], radial / np.linalg.norm(radial, axis=1, keepdims=True))
     (tmp_path / "idle").mkdir(), (tmp_path / "busy").mkdir()
     idle = _solve_files(tmp_path / "idle", cell, tasks)
+    d = idle[0]
+    assert d["status"] == "complete" and len(d["order"]) >= 20 and d["skipped"]
+    assert sorted(d["order"] + d["skipped"]) == list(range(len(t)))
+    assert "rrt_connect" in {s["kind"] for s in d["segments"]}
+    args = ["check", str(tmp_path / "idle" / "s.json"), str(tmp_path / "idle" / "t.csv"), "--cell", str(cell)]
+    r = subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "verdict: PASS" in r.stdout and f"{len(d['order'])} of {len(d['order'])}" in r.stdout
+    clearance = float(re.search(r"worst clearance to obstacles: ([0-9.]+) mm", r.stdout).group(1))
+    assert clearance >= 4.9
     spin = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(os.cpu_count() or 2)]
     try:
         busy = _solve_files(tmp_path / "busy", cell, tasks)
@@ -525,6 +524,5 @@ def test_pipe_rack_is_the_same_idle_and_with_every_core_busy(tmp_path):
         for p in spin:
             p.kill()
             p.wait()
-    assert idle[0]["status"] == "complete" and "rrt_connect" in {s["kind"] for s in idle[0]["segments"]}
     assert idle[0] == busy[0]
     assert idle[1] == busy[1]

@@ -118,6 +118,19 @@ def test_urdf_fault_names_loops_and_absurd_values():
     assert "not XML" in urdf_fault("<robot>")
 
 
+def test_the_checkers_own_urdf_reading_finds_the_same_faults():
+    """robotsp check reads a URDF's tree itself (no robotsp import but errors): a chain is a tree; a loop
+    detached from the root, a link with two parents and two roots are named."""
+    from robotsp.check.geometry import tree_fault
+
+    links = ["a", "b", "c", "d"]
+    assert tree_fault(links, [("j0", "a", "b"), ("j1", "b", "c"), ("j2", "b", "d")]) is None
+    loop = tree_fault(links, [("j0", "a", "b"), ("j1", "c", "d"), ("j2", "d", "c")])
+    assert "kinematic loop" in loop and "'c'" in loop
+    assert "child of two joints" in tree_fault(links, [("j0", "a", "b"), ("j1", "c", "b"), ("j2", "b", "d")])
+    assert "2 root links" in tree_fault(links, [("j0", "a", "b"), ("j1", "c", "d")])
+
+
 def test_a_urdf_with_a_kinematic_loop_is_refused_saying_why(tmp_path):
     """This crashed Pinocchio (a segmentation fault); the parser's own chatter never comes first."""
     urdf = tmp_path / "loop.urdf"

@@ -13,9 +13,9 @@ from robotsp.scene import default_scene
 from robotsp.tasks import airbus_panel
 
 
-def run(repeats: int = 3) -> list[str]:
-    tasks = airbus_panel()
-    robot = load_robot(DEFAULT_ROBOT, default_scene(tasks))
+def steps12(tasks, robot, repeats: int):
+    """The best of ``repeats`` CPU times (s) of Steps 1–2 at π/4 (IK + filtering, two_opt, DP), and its
+    solution."""
     best = None
     for _ in range(repeats):
         t0 = time.process_time()
@@ -24,7 +24,12 @@ def run(repeats: int = 3) -> list[str]:
         total = time.process_time() - t0
         if best is None or total < best[0]:
             best = (total, sol)
-    total, sol = best
+    return best
+
+
+def run(repeats: int = 3) -> list[str]:
+    tasks = airbus_panel()
+    total, sol = steps12(tasks, load_robot(DEFAULT_ROBOT, default_scene(tasks)), repeats)
     ct = sol.stage_cpu
     return [
         f"ik+filter {ct['ik']:.3f} s, tsp (two_opt) {ct['tsp']:.3f} s, sequence (DP) {ct['sequence']:.3f} s",

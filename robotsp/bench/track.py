@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 
-from robotsp import make_problem, solve
 from robotsp.cell import load_cell
 from robotsp.check import check, read_trajectory
 from robotsp.execution import execute
@@ -16,22 +15,10 @@ from robotsp.paths import data_dir
 from robotsp.tasks import load_tasks
 from robotsp.trajectory_files import csv_text, sample
 
+from .pipeline import steps12
+
 CELL = "airbus_vs060_track"
 TASKS = "airbus_four_panels.csv"
-
-
-def steps12(tasks, cell, repeats: int):
-    """The best of ``repeats`` CPU times (s) of Steps 1–2 at π/4 (IK + filtering, two_opt, DP), and its
-    solution."""
-    best = None
-    for _ in range(repeats):
-        t0 = time.process_time()
-        problem = make_problem(tasks, cell, step_size=np.pi / 4)
-        sol = solve(tasks, problem=problem, tsp="two_opt")
-        total = time.process_time() - t0
-        if best is None or total < best[0]:
-            best = (total, sol)
-    return best
 
 
 def run(repeats: int = 2) -> list[str]:

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, shown
+from .text import read_text
 
 #: the largest magnitude of any number in a solution (m, rad, s)
 MAX_MAGNITUDE = 1e6
@@ -67,13 +68,7 @@ def parse_solution(text: str, where: str = "solution file") -> dict:
 def read_solution(path) -> dict:
     """The JSON of a solution file (InputError naming the file and line of a fault)."""
     path = Path(path)
-    if not path.is_file():
-        raise InputError(f"solution file {path} does not exist or is not a file")
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except UnicodeDecodeError as e:
-        raise InputError(f"solution file {path} is not UTF-8 text (byte {e.start})") from None
-    return parse_solution(text, f"solution file {path}")
+    return parse_solution(read_text(path, "solution"), f"solution file {path}")
 
 
 def array(value, key: str, shape: tuple) -> np.ndarray:

@@ -80,27 +80,26 @@ def tree_fault(links: list[str], joints: list[tuple[str, str, str]]) -> str | No
             if roots
             else "every link has a parent: a kinematic loop"
         )
-    for link in links:  # walking up from each link must reach the root
-        seen = set()
-        while link in parent:
-            if link in seen:
-                return f"link {shown(link)} is its own ancestor: a kinematic loop"
-            seen.add(link)
-            link = parent[link]
-    return None
+    children: dict[str, list[str]] = {}
+    for c, p in parent.items():
+        children.setdefault(p, []).append(c)
+    below, front = set(roots), list(roots)  # every link must hang below the root
+    while front:
+        front = [c for p in front for c in children.get(p, ()) if c not in below]
+        below.update(front)
+    cut = [link for link in links if link not in below]
+    return f"link {shown(cut[0])} does not hang below the root: a kinematic loop" if cut else None
 
 
 @cache
 def _trimesh(path: Path):
-    import trimesh
+    from trimesh import Trimesh, load
 
     try:
-        mesh = trimesh.load(str(path), force="mesh")
+        mesh = load(str(path), force="mesh")
     except Exception as e:  # trimesh raises many kinds; the file is what is wrong
-        raise InputError(
-            f"mesh file {path} cannot be read: {str(e).splitlines()[0] if str(e) else e!r}"
-        ) from None
-    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise InputError(f"mesh file {path} cannot be read: {(str(e) or repr(e)).splitlines()[0]}") from None
+    if not isinstance(mesh, Trimesh) or len(mesh.faces) == 0:
         raise InputError(f"mesh file {path} holds no triangle mesh")
     V = np.asarray(mesh.vertices, float)
     if not (np.abs(V) < MAX_MAGNITUDE).all():

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, shown
+from .text import read_text
 
 #: the largest rounding allowance any column gets (s or rad), however coarsely it was written: a file
 #: written with fewer than 5 decimals is checked as if it had 5
@@ -121,10 +122,4 @@ def read_trajectory(path) -> Samples:
     """Read a trajectory CSV (as ``robotsp solve --trajectory`` writes it); InputError naming the file,
     line and field of a fault."""
     path = Path(path)
-    if not path.is_file():
-        raise InputError(f"trajectory file {path} does not exist or is not a file")
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except UnicodeDecodeError as e:
-        raise InputError(f"trajectory file {path} is not UTF-8 text (byte {e.start})") from None
-    return parse_trajectory(text, f"trajectory file {path}")
+    return parse_trajectory(read_text(path, "trajectory"), f"trajectory file {path}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .common import EXIT_COMPLETE, EXIT_INCOMPLETE, _add_robot_options, _cell
+from .common import EXIT_COMPLETE, EXIT_INCOMPLETE, _add_saved_solution, _cell
 
 
 def add_check_parser(sub) -> argparse.ArgumentParser:
@@ -17,9 +17,8 @@ def add_check_parser(sub) -> argparse.ArgumentParser:
         "over the meshes): no collision, joint positions, velocities and accelerations within limits, every "
         "target reached in order, the stated execution time. Exit 0 = pass, 1 = a violation, 2 = bad input.",
     )
-    c.add_argument("solution", metavar="SOLUTION.json", help="the solution (robotsp solve --out)")
+    _add_saved_solution(c)
     c.add_argument("trajectory", metavar="TRAJECTORY.csv", help="its trajectory (robotsp solve --trajectory)")
-    _add_robot_options(c, "the arm the solution was made for")
     return c
 
 

@@ -87,6 +87,12 @@ def check_options(args) -> None:
         number(args.at, "--at (fraction of the animation)", low=0.0, high=1.0)
 
 
+def _add_saved_solution(p, help_text: str = "the arm the solution was made for") -> None:
+    """The positional SOLUTION.json a subcommand reads (``robotsp solve --out``) and the arm it is for."""
+    p.add_argument("solution", metavar="SOLUTION.json", help="the solution (robotsp solve --out)")
+    _add_robot_options(p, help_text)
+
+
 def _add_robot_options(p, help_text: str = "the arm") -> None:
     from ..cell import DEFAULT_CELL
     from ..robot_registry import DEFAULT_ROBOT

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
-from .common import EXIT_COMPLETE, _add_robot_options, _cell
+from .common import EXIT_COMPLETE, _add_saved_solution, _cell
 
 
 def add_viz_parser(sub) -> argparse.ArgumentParser:
@@ -19,9 +19,8 @@ def add_viz_parser(sub) -> argparse.ArgumentParser:
         "(--html) and a still of it (--png, headless Chromium: make chromium), without solving again. "
         "Without a FILE, each goes next to the solution (SOLUTION.html, SOLUTION.png).",
     )
-    v.add_argument("solution", metavar="SOLUTION.json", help="the solution (robotsp solve --out)")
+    _add_saved_solution(v)
     v.add_argument("--trajectory", metavar="CSV", help="its trajectory to animate (solve --trajectory)")
-    _add_robot_options(v, "the arm the solution was made for")
     v.add_argument("--html", nargs="?", const="", metavar="FILE", help="write the page (or SOLUTION.html)")
     v.add_argument("--png", nargs="?", const="", metavar="FILE", help="write a still (default SOLUTION.png)")
     v.add_argument("--at", type=float, default=0.5, help="the still's moment, as a fraction of the animation")

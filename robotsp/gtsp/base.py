@@ -37,6 +37,16 @@ class GTSPInstance:
         return cluster_members(self.cluster)
 
     @property
+    def num_nodes(self) -> int:
+        """N: home and every configuration."""
+        return len(self.cluster)
+
+    @property
+    def num_clusters(self) -> int:
+        """K: home's cluster 0 and one per target."""
+        return int(self.cluster.max()) + 1
+
+    @property
     def offsets(self) -> np.ndarray:
         """offsets[t]: the first node of target t (cluster t+1)."""
         return np.cumsum(np.bincount(self.cluster))[:-1]

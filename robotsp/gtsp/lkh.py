@@ -82,9 +82,9 @@ class LKH:
 
     def solve(self, instance: GTSPInstance, *, time_limit, seed, effort, progress) -> GTSPAnswer:
         t0 = time.monotonic()
-        D, cluster = instance.D, instance.cluster
         deadline = t0 + time_limit if math.isfinite(time_limit) else None
-        N, K = len(cluster), int(cluster.max()) + 1
+        D, cluster = instance.D, instance.cluster
+        N, K = instance.num_nodes, instance.num_clusters
         level = effort_level(effort, LKH_EFFORT)
         runs, trials = (
             (1, level) if isinstance(level, int) else (LKH_EFFORT[level][0], LKH_EFFORT[level][1](N, K))

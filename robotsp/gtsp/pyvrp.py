@@ -30,7 +30,7 @@ class PyVRP:
 
         t0 = time.monotonic()
         D, cluster = instance.D, instance.cluster
-        N, K = len(cluster), int(cluster.max()) + 1
+        N, K = instance.num_nodes, instance.num_clusters
         level = effort_level(effort, PYVRP_EFFORT)
         iterations = level if isinstance(level, int) else None
         no_improve = None if iterations is not None else PYVRP_EFFORT[str(level)]

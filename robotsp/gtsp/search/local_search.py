@@ -8,7 +8,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .moves import commit, evaluate, f_add, f_link, f_reset, relax, try_target
+from .moves import commit, evaluate, f_free, f_link, relax, try_target
 from .tour import (
     Count,
     clear_queue,
@@ -151,9 +151,7 @@ def double_bridge(P, S, W, Q, fs, rs, counters, check):
             continue
         k = found
         cL, d = tour[k], tour[nxt(k, n1)]
-        f_reset(W)
-        for z in (a, b1, bL, c1, cL, d):
-            f_add(W, S, z)
+        f_free(W, S, (a, b1, bL, c1, cL, d))
         f_link(W, a, c1)
         f_link(W, cL, b1)
         f_link(W, bL, d)

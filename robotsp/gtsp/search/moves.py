@@ -100,6 +100,14 @@ def f_add(W, S, x):
 
 
 @inline
+def f_free(W, S, xs):
+    """The free set F becomes the targets xs (a tuple), each with its current neighbours."""
+    f_reset(W)
+    for x in xs:
+        f_add(W, S, x)
+
+
+@inline
 def f_link(W, u, v):
     """In the new tour, v follows u."""
     ku, kv = W.mark[u] - 1, W.mark[v] - 1
@@ -120,17 +128,25 @@ def f_set_prev(W, u, v):
 
 
 @inline
+def best_into(pool, m, off, a, v, b, jb):
+    """The best cost into b's configuration jb over a's configurations (v: the best costs into them), and
+    the configuration of a it comes from (the first of equals)."""
+    best = np.inf
+    arg = 0
+    for ja in range(m[a]):
+        t = v[ja] + block_cost(pool, m, off, a, ja, b, jb)
+        if t < best:
+            best = t
+            arg = ja
+    return best, arg
+
+
+@inline
 def relax(pool, m, off, a, b, v, v2, back, s, h):
     """One layer of a layered shortest path: v (best costs into a's configurations) becomes the best costs
     into b's, their argmins in back[s]; with h >= 0 only b's configuration h stays reachable."""
     for jb in range(m[b]):
-        best = np.inf
-        arg = 0
-        for ja in range(m[a]):
-            t = v[ja] + block_cost(pool, m, off, a, ja, b, jb)
-            if t < best:
-                best = t
-                arg = ja
+        best, arg = best_into(pool, m, off, a, v, b, jb)
         v2[jb] = best if (h < 0) | (h == jb) else np.inf
         back[s, jb] = arg
     for jb in range(m[b]):
@@ -160,14 +176,7 @@ def chain(P, W, x0, c0, xe, ce, nrun):
     e = find(P, rl, xe)
     if e < 0:
         return np.inf
-    off = nb_off[e]
-    best = np.inf
-    arg = 0
-    for j in range(m[rl]):
-        t = v[j] + block_cost(pool, m, off, rl, j, xe, ce)
-        if t < best:
-            best = t
-            arg = j
+    best, arg = best_into(pool, m, nb_off[e], rl, v, xe, ce)
     if not best < np.inf:
         return np.inf
     j = arg
@@ -252,6 +261,13 @@ def evaluate(P, S, W, use_lb, eps, counters):
     return new - old
 
 
+@inline
+def evaluate_move(P, S, W, eps, counters):
+    """``evaluate`` of a local-search move (lower bound on, counted as one evaluation)."""
+    counters[Count.EVALS] += 1
+    return evaluate(P, S, W, True, eps, counters)
+
+
 @jit
 def commit(P, S, W, Q, fs, delta, counters, check):
     """Adopt W.fc as the freed targets' configurations (the permutation is already applied), update the
@@ -298,15 +314,12 @@ def try_target(t, P, S, W, Q, fs, counters, mask, eps, check):
         if mask & TWO_OPT:
             # new legs (t, c), (st, sc): reverse the path st .. c
             if st != c and sc != t:
-                f_reset(W)
-                for x in (t, st, c, sc):
-                    f_add(W, S, x)
+                f_free(W, S, (t, st, c, sc))
                 f_set_next(W, c, pc)
                 f_set_prev(W, st, tour[nxt(pos[st], n1)])
                 f_link(W, t, c)
                 f_link(W, st, sc)
-                counters[Count.EVALS] += 1
-                d = evaluate(P, S, W, True, eps, counters)
+                d = evaluate_move(P, S, W, eps, counters)
                 if d < -eps:
                     reverse_path(S, nxt(i, n1), j)
                     commit(P, S, W, Q, fs, d, counters, check)
@@ -314,15 +327,12 @@ def try_target(t, P, S, W, Q, fs, counters, mask, eps, check):
                     return True
             # new legs (pt, pc), (t, c): reverse the path t .. pc
             if pt != c and pc != t:
-                f_reset(W)
-                for x in (t, pt, c, pc):
-                    f_add(W, S, x)
+                f_free(W, S, (t, pt, c, pc))
                 f_set_next(W, pc, tour[prv(pos[pc], n1)])
                 f_set_prev(W, t, st)
                 f_link(W, pt, pc)
                 f_link(W, t, c)
-                counters[Count.EVALS] += 1
-                d = evaluate(P, S, W, True, eps, counters)
+                d = evaluate_move(P, S, W, eps, counters)
                 if d < -eps:
                     reverse_path(S, i, prv(j, n1))
                     commit(P, S, W, Q, fs, d, counters, check)
@@ -346,9 +356,7 @@ def try_target(t, P, S, W, Q, fs, counters, mask, eps, check):
                         if (p <= x <= e) or X == Pp:
                             continue
                         Y = tour[nxt(x, n1)]
-                        f_reset(W)
-                        for z in (Pp, Nn, X, Y, s1, sL):
-                            f_add(W, S, z)
+                        f_free(W, S, (Pp, Nn, X, Y, s1, sL))
                         if rev:
                             if L > 1:
                                 f_set_next(W, sL, tour[e - 1])
@@ -360,8 +368,7 @@ def try_target(t, P, S, W, Q, fs, counters, mask, eps, check):
                             f_link(W, Pp, Nn)
                             f_link(W, X, s1)
                             f_link(W, sL, Y)
-                        counters[Count.EVALS] += 1
-                        d = evaluate(P, S, W, True, eps, counters)
+                        d = evaluate_move(P, S, W, eps, counters)
                         if d < -eps:
                             move_segment(S, p, L, x, rev)
                             commit(P, S, W, Q, fs, d, counters, check)
@@ -374,15 +381,12 @@ def try_target(t, P, S, W, Q, fs, counters, mask, eps, check):
                     continue
                 k = pos[v]
                 pv, sv = tour[prv(k, n1)], tour[nxt(k, n1)]
-                f_reset(W)
-                for z in (pt, t, st, pv, v, sv):
-                    f_add(W, S, z)
+                f_free(W, S, (pt, t, st, pv, v, sv))
                 f_link(W, pt, v)
                 f_link(W, v, st)
                 f_link(W, pv, t)
                 f_link(W, t, sv)
-                counters[Count.EVALS] += 1
-                d = evaluate(P, S, W, True, eps, counters)
+                d = evaluate_move(P, S, W, eps, counters)
                 if d < -eps:
                     tour[i], tour[k] = v, t
                     pos[v], pos[t] = i, k
