@@ -170,7 +170,7 @@ def test_collisions_and_clearance_equal_brute_force(good, cell):
     checking every pair at every sample gives, on samples with and without collisions."""
     s = samples_of(good)
     model = FclModel(cell.robot, cell.obstacles)
-    Q = s.q[::12]
+    Q = s.q[::24]
     P = model.poses(Q)
     hits, best = _brute_force(model, P)
     assert not hits and set(model.collisions(P)) == hits

@@ -160,13 +160,16 @@ def test_demo_notebook_runs_headless(tmp_path):
 
 
 def test_redraw_from_saved_results_without_solving(tmp_path):
-    """run=False skips the sweep: the figures are redrawn from the CSV already in results_dir, left as is."""
+    """run=False skips the sweep: the figures are redrawn from the CSV already in results_dir (the committed
+    full run's), left as is."""
+    import shutil
+
     results, figures = tmp_path / "results", tmp_path / "figures"
-    _execute("01_tsp_solvers", tmp_path, results_dir=str(results), figures_dir=str(figures))
+    results.mkdir()
+    for ext in ("csv", "json"):
+        shutil.copy(REPO_ROOT / "data" / "results" / f"tsp_solvers.{ext}", results)
     csv = results / "tsp_solvers.csv"
     before = csv.read_bytes()
-    for f in figures.iterdir():
-        f.unlink()
     nb = _execute(
         "01_tsp_solvers", tmp_path, run=False, results_dir=str(results), figures_dir=str(figures), sizes=[3]
     )  # would change the CSV if it solved
