@@ -27,6 +27,7 @@ install: $(STAMP)
 # uv (the version the lock pins, put into the venv by pip) installs the lock in seconds; pip is the fallback.
 # --no-deps: the lock already lists every package, transitive ones included, each with its hashes.
 # --compile-bytecode, as pip does: else, with PYTHONDONTWRITEBYTECODE set, every process recompiles its imports.
+# Then numba's kernels, once (about a minute): else every process starting before they are cached compiles them.
 $(STAMP): pyproject.toml $(LOCK)
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	@if [ -z "$(NO_UV)" ] && [ -n "$(UV_VERSION)" ] && { [ "$$($(UV) --version 2>/dev/null | cut -d' ' -f2)" = "$(UV_VERSION)" ] || \
@@ -41,6 +42,7 @@ $(STAMP): pyproject.toml $(LOCK)
 	  $(PY) -m pip install -q --no-deps -e .; \
 	fi
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
+	$(PY) -m robotsp.kernels
 	@$(MAKE) --no-print-directory git-filters
 	@touch $@
 

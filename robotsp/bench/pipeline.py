@@ -1,4 +1,4 @@
-"""RoboTSP Steps 1–2 on 245 holes at π/4 (IK + filtering, two_opt, DP), one core, CPU seconds."""
+"""RoboTSP Steps 1–2 on 245 holes at π/4 in the paper's cell (IK + filtering, two_opt, DP), one core, CPU."""
 
 from __future__ import annotations
 
@@ -7,9 +7,7 @@ import time
 import numpy as np
 
 from robotsp import make_problem, solve
-from robotsp.robot import load_robot
-from robotsp.robot_registry import DEFAULT_ROBOT
-from robotsp.scene import default_scene
+from robotsp.cell import default_cell
 from robotsp.tasks import airbus_panel
 
 
@@ -29,7 +27,7 @@ def steps12(tasks, robot, repeats: int):
 
 def run(repeats: int = 3) -> list[str]:
     tasks = airbus_panel()
-    total, sol = steps12(tasks, load_robot(DEFAULT_ROBOT, default_scene(tasks)), repeats)
+    total, sol = steps12(tasks, default_cell(), repeats)
     ct = sol.stage_cpu
     return [
         f"ik+filter {ct['ik']:.3f} s, tsp (two_opt) {ct['tsp']:.3f} s, sequence (DP) {ct['sequence']:.3f} s",

@@ -46,6 +46,8 @@ def _holes() -> tuple[list[str], dict]:
     panel = airbus_panel()
     robot = default_cell()  # the paper's cell
     lines, times = [], {}
+    warm = make_problem(panel.first(5), robot)  # loads the kernels and planners' code outside the timings
+    plan_motion(solve(None, problem=warm, method="robotsp_plus", rounds=1), warm, seed=0)
     for method, options in (("robotsp", {}), ("robotsp_plus", {"rounds": PLUS_ROUNDS})):
         t0 = time.process_time()
         problem = make_problem(panel, robot)
