@@ -27,7 +27,6 @@ install: $(STAMP)
 # uv (the version the lock pins, put into the venv by pip) installs the lock in seconds; pip is the fallback.
 # --no-deps: the lock already lists every package, transitive ones included, each with its hashes.
 # --compile-bytecode, as pip does: else, with PYTHONDONTWRITEBYTECODE set, every process recompiles its imports.
-# Then numba's kernels, once (about a minute): else every process starting before they are cached compiles them.
 $(STAMP): pyproject.toml $(LOCK)
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	@if [ -z "$(NO_UV)" ] && [ -n "$(UV_VERSION)" ] && { [ "$$($(UV) --version 2>/dev/null | cut -d' ' -f2)" = "$(UV_VERSION)" ] || \
@@ -42,7 +41,6 @@ $(STAMP): pyproject.toml $(LOCK)
 	  $(PY) -m pip install -q --no-deps -e .; \
 	fi
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
-	$(PY) -m robotsp.kernels
 	@$(MAKE) --no-print-directory git-filters
 	@touch $@
 
@@ -66,9 +64,12 @@ lock:
 	  $(if $(UPGRADE),--upgrade) -q -o $(LOCK)
 	$(PY) tools/lock_versions.py $(LOCK) environment.md
 
-# lint, format and types first; then the tests on every core (pytest-xdist; worksteal keeps both cores busy to
-# the end). pytest exits 5 when it collects no test: that is a failure of the suite, reported as such
-test: $(STAMP) typecheck
+# numba's kernels compiled into their cache (about a minute when they are not, beside pyright), lint, format and
+# types first: else every test process starting before they are cached compiles them. Then the tests on every
+# core (pytest-xdist; worksteal keeps both cores busy to the end). pytest exits 5 when it collects no test: that
+# is a failure of the suite, reported as such
+test: $(STAMP)
+	@$(PY) -m robotsp.kernels & k=$$!; $(VENV)/bin/pyright; t=$$?; wait $$k && exit $$t
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
 	$(PY) -m pytest -q -n auto --dist worksteal; rc=$$?; \

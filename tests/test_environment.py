@@ -315,12 +315,13 @@ def test_the_stated_run_times_match_the_committed_full_run():
         assert wall <= 1.5 * stated[name] + 30 and stated[name] <= 1.5 * wall + 30, (name, stated[name], wall)
 
 
-def test_make_install_compiles_the_numba_kernels_into_their_cache():
-    """`make install` ends by compiling numba's kernels (python -m robotsp.kernels); their cache files are
-    then next to the sources of Step 1's tour search and RoboTSP+'s search."""
+def test_make_test_compiles_the_numba_kernels_before_the_tests():
+    """`make test` compiles numba's kernels (python -m robotsp.kernels, beside pyright) before pytest starts
+    its workers; their cache files are then next to the sources of Step 1's tour search and RoboTSP+'s
+    search."""
     makefile = (REPO_ROOT / "Makefile").read_text()
-    recipe = makefile.split("$(STAMP): pyproject.toml $(LOCK)", 1)[1].split("\n\n", 1)[0]
-    assert "$(PY) -m robotsp.kernels" in recipe
+    recipe = makefile.split("\ntest: $(STAMP)\n", 1)[1].split("\n\n", 1)[0]
+    assert recipe.index("-m robotsp.kernels") < recipe.index("-m pytest")
     cmd = [sys.executable, "-m", "robotsp.kernels"]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO_ROOT)
     assert r.returncode == 0 and "numba kernels compiled and cached" in r.stdout, r.stderr
