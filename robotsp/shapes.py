@@ -145,11 +145,12 @@ def mesh_arrays(path, scale=(1.0, 1.0, 1.0)) -> tuple[np.ndarray, np.ndarray]:
     return vertices * np.asarray(scale, dtype=float), faces
 
 
-def bvh_model(vertices: np.ndarray, faces: np.ndarray) -> coal.BVHModelOBB:
-    """A coal triangle mesh (BVH) from vertex and face arrays. Its bounding volumes are OBBs: against the
-    arm's convex links they cull as well as OBBRSS at a third less time per check (the paper cell's jig),
-    and which volumes a tree uses never changes an answer, only how fast the triangles are reached."""
-    bvh = coal.BVHModelOBB()
+def bvh_model(vertices: np.ndarray, faces: np.ndarray) -> coal.BVHModelOBBRSS:
+    """A coal triangle mesh (BVH) from vertex and face arrays. OBBRSS, though OBB trees check a third faster
+    against convex links: coal's distance to an OBB tree culls nothing and prints a line per volume (the
+    resting depth of ``collision_pairs`` measures one), and with the contact margin an OBB tree freed one
+    configuration of 21,048 that OBBRSS finds within it (the UR5 in the paper's scene at π/12)."""
+    bvh = coal.BVHModelOBBRSS()
     bvh.beginModel(len(faces), len(vertices))
     bvh.addVertices(np.ascontiguousarray(vertices, dtype=float))
     bvh.addTriangles(np.ascontiguousarray(faces, dtype=np.int64))

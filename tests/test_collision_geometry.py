@@ -195,39 +195,19 @@ def test_a_box_half_a_millimetre_from_the_drill_tip_collides(gap, hit):
     assert not near.worker(margin=0.0).in_collision(q)[0]
 
 
-def test_the_meshes_bounding_volumes_change_no_answer():
-    """An exact mesh obstacle is built with OBBs (faster against the arm's convex links than OBBRSS); the
-    paper cell's jig rebuilt with OBBRSS gives the same verdict at every one of 3,000 configurations: its
-    IK solutions at 30 holes and points between two of them."""
-    from robotsp import make_problem
-    from robotsp.cell import default_cell
-    from robotsp.robot import RobotWorker
-    from robotsp.shapes import mesh_arrays
-    from robotsp.tasks import airbus_panel
+def test_a_mesh_obstacle_measures_its_distance(capfd):
+    """An exact mesh is a tree coal measures distances to (the resting depth of collision_pairs needs them)
+    without culling every bounding volume and printing "OBB distance not implemented!" for each, as it does
+    for OBB trees: a unit cube's mesh is 1 m from a sphere of radius 0.5 centred 2 m away."""
+    import trimesh
 
-    cell = default_cell()
-    robot = cell.robot
-    cm = robot.collision_model
-    jig = next(i for i, g in enumerate(cm.geometryObjects) if g.name.startswith("obstacle:jig"))
-    obb = cm.geometryObjects[jig].geometry
-    assert isinstance(obb, coal.BVHModelOBB)
-    L = make_problem(airbus_panel().first(30), cell).layers.configs
-    rng = np.random.default_rng(0)
-    a, b, s = rng.integers(len(L), size=2000), rng.integers(len(L), size=2000), rng.random((2000, 1))
-    Q = np.vstack([L[:1000], L[a] + s * (L[b] - L[a])])
-    verdict = RobotWorker(robot).in_collision(Q)
-    assert 0.05 < verdict.mean() < 0.95
-    shape = next(o for o in cell.obstacles if o.name == "jig.jig_base")
-    vertices, faces = mesh_arrays(shape.mesh, shape.scale)
-    rss = coal.BVHModelOBBRSS()
-    rss.beginModel(len(faces), len(vertices))
-    rss.addVertices(vertices)
-    rss.addTriangles(faces)
-    rss.endModel()
-    rss.computeLocalAABB()
-    assert rss.num_tris == obb.num_tris == 5000
-    try:
-        cm.geometryObjects[jig].geometry = rss
-        assert np.array_equal(RobotWorker(robot).in_collision(Q), verdict)
-    finally:
-        cm.geometryObjects[jig].geometry = obb
+    from robotsp.shapes import bvh_model
+
+    cube = trimesh.creation.box((1.0, 1.0, 1.0))
+    mesh = bvh_model(np.asarray(cube.vertices), np.asarray(cube.faces))
+    req, res = coal.DistanceRequest(), coal.DistanceResult()
+    far = coal.Transform3s(np.eye(3), np.array([2.0, 0.0, 0.0]))
+    d = coal.distance(mesh, coal.Transform3s(), coal.Sphere(0.5), far, req, res)
+    assert d == pytest.approx(1.0, abs=1e-9)
+    out, err = capfd.readouterr()
+    assert "not implemented" not in out + err
