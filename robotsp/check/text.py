@@ -9,10 +9,9 @@ from ..errors import InputError
 
 def read_text(path: Path, kind: str) -> str:
     """The UTF-8 text of ``path``; InputError naming it as a ``kind`` file if it is missing or not UTF-8."""
-    data = path.read_bytes() if path.is_file() else None
-    if data is None:
+    if not path.is_file():
         raise InputError(f"{kind} file {path} does not exist or is not a file")
     try:
-        return data.decode("utf-8")
+        return path.read_bytes().decode("utf-8")
     except UnicodeDecodeError as e:
         raise InputError(f"{kind} file {path} is not UTF-8 text (byte {e.start})") from None
