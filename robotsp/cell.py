@@ -25,8 +25,7 @@ import numpy as np
 import yaml
 
 from .end_effectors import Tool, pistol_drill, side_drill
-from .errors import InputError, shown
-from .files import read_text
+from .errors import InputError, read_text, shown
 from .layers import sweep_frames
 from .paths import data_dir
 from .robot import CONTACT_MARGIN, Robot, assemble, load_robot

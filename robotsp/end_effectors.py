@@ -64,70 +64,47 @@ def cylinder_between(name: str, p0, p1, radius: float) -> Shape:
     return Shape(name, ShapeKind.CYLINDER, (radius, float(np.linalg.norm(d))), T)
 
 
-def side_drill(
-    mount: float = 0.05,
-    tip: float = 0.12,
-    mount_radius: float = 0.035,
-    body_radius: float = 0.03,
-    body_back: float = 0.06,
-    body_front: float = 0.075,
-    bit_radius: float = 0.004,
+def drill(
+    name: str,
+    axis_height: float,
+    mount: tuple[str, float],
+    sections: tuple[tuple[str, float, float, float], ...],
+    *,
+    lean: float = 0.0,
+    reference_angle: float = 0.0,
 ) -> Tool:
-    """A drill bolted to the side of the flange: a mount along the flange's z axis, then the drilling axis
-    along the flange's x axis, ``mount`` out, the tip ``tip`` along it. The body runs from ``body_back``
-    behind the mount to ``body_front``, a thin bit on to the tip. Side mounting matters: a drill coaxial
-    with the last joint would make the free DoF a pure rotation of that joint."""
-    if not (0 < body_front < tip and body_back > 0 and mount > 0):
-        raise InputError("side drill: need mount > 0, body_back > 0 and 0 < body_front < tip")
-    tcp = np.eye(4)
-    tcp[:3, 3] = (tip, 0.0, mount)
-    return Tool(
-        "side_drill",
-        tcp,
-        (
-            cylinder_between("mount", (0, 0, 0), (0, 0, mount), mount_radius),
-            cylinder_between("body", (-body_back, 0, mount), (body_front, 0, mount), body_radius),
-            cylinder_between("bit", (body_front, 0, mount), (tip, 0, mount), bit_radius),
-        ),
-    )
-
-
-def pistol_drill(
-    axis_height: float = 0.16,
-    grip_angle: float = float(np.radians(-15.0)),
-    tip: float = 0.18,
-    grip_radius: float = 0.03,
-    body_radius: float = 0.035,
-    body_back: float = 0.12,
-    body_front: float = 0.06,
-    chuck_radius: float = 0.02,
-    chuck_front: float = 0.10,
-    bit_radius: float = 0.004,
-    reference_angle: float = np.pi / 2,
-) -> Tool:
-    """A pistol-grip hand drill clamped by its grip on the flange: the grip runs along the flange axis up to
-    the drilling axis, ``axis_height`` above the flange face; the drilling axis points along the flange x
-    axis, leaning ``grip_angle`` away from the flange (negative: towards it; a pistol grip is not square to
-    the chuck). Lengths along the drilling axis count from the grip axis. Angle 0 of the free DoF is turned
-    by ``reference_angle`` (the default puts the grip horizontal, to the robot's right)."""
-    if not (0 < body_front < chuck_front < tip and body_back > 0 and axis_height > 0):
-        raise InputError(
-            "pistol drill: need axis_height > 0, body_back > 0 and 0 < body_front < chuck_front < tip"
-        )
-    a = np.array([np.cos(grip_angle), 0.0, np.sin(grip_angle)])
+    """A drill on the flange: a ``mount`` (name, radius) along the flange's z axis up to the drilling axis,
+    ``axis_height`` above the flange face; the drilling axis along the flange's x axis, leaning ``lean`` rad
+    away from the flange (negative: towards it); ``sections`` (name, radius, start, end) along it, lengths
+    from the mount's axis; the TCP at the last section's end. A drill coaxial with the last joint would make
+    the free DoF a pure rotation of that joint, hence the offset axis."""
+    ends = [(start, end) for _, _, start, end in sections]
+    if not (axis_height > 0 and ends and all(a < b for a, b in ends) and ends[-1][1] > 0):
+        raise InputError(f"{name}: need axis_height > 0 and sections that each run forward to a tip ahead")
+    a = np.array([np.cos(lean), 0.0, np.sin(lean)])
     c = np.array([0.0, 0.0, axis_height])
     y = np.array([0.0, 1.0, 0.0])
     tcp = np.eye(4)
     tcp[:3, :3] = np.column_stack([a, y, np.cross(a, y)])
-    tcp[:3, 3] = c + tip * a
-    return Tool(
-        "pistol_drill",
-        tcp,
-        (
-            cylinder_between("grip", np.zeros(3), c, grip_radius),
-            cylinder_between("body", c - body_back * a, c + body_front * a, body_radius),
-            cylinder_between("chuck", c + body_front * a, c + chuck_front * a, chuck_radius),
-            cylinder_between("bit", c + chuck_front * a, c + tip * a, bit_radius),
-        ),
-        reference_angle,
+    tcp[:3, 3] = c + ends[-1][1] * a
+    shapes = [cylinder_between(mount[0], np.zeros(3), c, mount[1])]
+    shapes += [cylinder_between(n, c + start * a, c + end * a, r) for n, r, start, end in sections]
+    return Tool(name, tcp, tuple(shapes), reference_angle)
+
+
+def side_drill() -> Tool:
+    """The UR cells' drill, bolted to the side of the flange: a mount 0.05 m along the flange's z axis, the
+    drilling axis along its x axis, the tip 0.12 m along it (a body from 0.06 m behind the mount, a bit)."""
+    return drill(
+        "side_drill", 0.05, ("mount", 0.035), (("body", 0.03, -0.06, 0.075), ("bit", 0.004, 0.075, 0.12))
+    )
+
+
+def pistol_drill() -> Tool:
+    """A pistol-grip hand drill clamped by its grip on the flange: the drilling axis 0.16 m above the flange,
+    leaning 15° towards it (a pistol grip is not square to the chuck), the tip 0.18 m along it; angle 0 of
+    the free DoF puts the grip horizontal, to the robot's right."""
+    sections = (("body", 0.035, -0.12, 0.06), ("chuck", 0.02, 0.06, 0.10), ("bit", 0.004, 0.10, 0.18))
+    return drill(
+        "pistol_drill", 0.16, ("grip", 0.03), sections, lean=np.radians(-15.0), reference_angle=np.pi / 2
     )

@@ -1,6 +1,8 @@
-"""The one exception hierarchy: everything a user can cause, and work robotsp could not finish."""
+"""The one exception hierarchy: everything a user can cause, and work robotsp could not finish; and
+``read_text``, how reading a user's input file fails (the independent checker reads its files with it too)."""
 
 import reprlib
+from pathlib import Path
 
 
 class RobotspError(Exception):
@@ -54,3 +56,19 @@ def shown(value) -> str:
         return _REPR.repr(value)
     except Exception:  # a value whose repr fails still gets a message
         return f"<{type(value).__name__}>"
+
+
+def read_text(path, what: str) -> str:
+    """The UTF-8 text of a user's input file; InputError naming ``what`` and the file when it is missing,
+    a folder, not a regular file or not UTF-8."""
+    p = Path(path)
+    if not p.exists():
+        raise InputError(f"{what} {p} does not exist")
+    if p.is_dir():
+        raise InputError(f"{what} {p} is a directory, not a file")
+    if not p.is_file():
+        raise InputError(f"{what} {p} is not a regular file")
+    try:
+        return p.read_bytes().decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        raise InputError(f"{what} {p} is not UTF-8 text (byte {e.start})") from None

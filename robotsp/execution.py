@@ -92,7 +92,6 @@ def execute(
     *,
     seed: int = 0,
     budget: PlanBudget | None = None,
-    max_displacement: float = MAX_DISPLACEMENT,
     progress: bool = False,
     worker: RobotWorker | None = None,
 ) -> Solution:
@@ -104,7 +103,7 @@ def execute(
     incomplete and has no execution time. A solution without a sequence is returned as it is."""
     if not solution.solved:
         return solution
-    planner = LegPlanner(robot, budget or PlanBudget(), max_displacement, worker)
+    planner = LegPlanner(robot, budget or PlanBudget(), worker=worker)
     path, labels = solution.path, solution.leg_labels()
     legs = [
         planner.plan(path[k], path[k + 1], seed + k).leg(k, *labels[k])

@@ -72,19 +72,3 @@ def write_all(outputs: Mapping[Path, str | bytes]) -> None:
         for tmp, _, _ in staged:
             if os.path.exists(tmp):
                 os.unlink(tmp)
-
-
-def read_text(path, what: str) -> str:
-    """The UTF-8 text of a user's input file; InputError naming ``what`` and the file when it is missing,
-    a folder, not a regular file or not UTF-8."""
-    p = Path(path)
-    if not p.exists():
-        raise InputError(f"{what} {p} does not exist")
-    if p.is_dir():
-        raise InputError(f"{what} {p} is a directory, not a file")
-    if not p.is_file():
-        raise InputError(f"{what} {p} is not a regular file")
-    try:
-        return p.read_bytes().decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise InputError(f"{what} {p} is not UTF-8 text (byte {e.start})") from None

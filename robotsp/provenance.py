@@ -10,6 +10,7 @@ README's provenance block from the sidecars."""
 
 from __future__ import annotations
 
+import ast
 import contextvars
 import hashlib
 import importlib.metadata
@@ -200,20 +201,23 @@ def current() -> Run | None:
 
 
 def _parameter_names(path: Path) -> list[str]:
-    """The names of the notebook's parameters (its cell tagged ``parameters``), as papermill reads them."""
+    """The names the notebook's cell tagged ``parameters`` assigns, in order: the names papermill reads (a
+    test holds them equal for every notebook). Not papermill's own reader: importing papermill (nbformat,
+    jsonschema's grammars) takes seconds in every kernel."""
     nb = _read_json(path, f"notebook {path} does not exist", f"notebook {path}")
     cells = [c for c in nb.get("cells", []) if "parameters" in c.get("metadata", {}).get("tags", [])]
     if len(cells) != 1:
         raise InputError(f"notebook {path.name} has {len(cells)} cells tagged 'parameters', expected 1")
-    try:
-        import nbformat
-        from papermill.translators import PythonTranslator
-    except ImportError:
-        raise InputError("papermill is needed to read a notebook's parameters") from None
     source = cells[0].get("source", "")
-    cell = nbformat.from_dict({**cells[0], "source": source if isinstance(source, str) else "".join(source)})
-    names = [p.name for p in PythonTranslator.inspect(cell)]
-    return list(dict.fromkeys(names))
+    try:
+        body = ast.parse(source if isinstance(source, str) else "".join(source)).body
+    except SyntaxError as e:
+        lineno = e.lineno
+        raise InputError(f"notebook {path.name}: its parameters cell is not Python (line {lineno})") from None
+    targets = [t for node in body if isinstance(node, ast.Assign) for t in node.targets]
+    targets += [node.target for node in body if isinstance(node, ast.AnnAssign)]
+    targets.sort(key=lambda t: (t.lineno, t.col_offset))
+    return list(dict.fromkeys(t.id for t in targets if isinstance(t, ast.Name)))
 
 
 def _jsonable(value):

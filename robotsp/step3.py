@@ -14,7 +14,7 @@ from enum import Enum
 
 import numpy as np
 
-from .execution import MAX_DISPLACEMENT, LegPlanner, PlannedLeg
+from .execution import LegPlanner, PlannedLeg
 from .metrics import pairwise_cost
 from .planning import PathKind, PlanBudget
 from .problem import Problem
@@ -259,7 +259,6 @@ def plan_motion(
     *,
     seed: int = 0,
     options: Step3Options | None = None,
-    max_displacement: float = MAX_DISPLACEMENT,
     worker: RobotWorker | None = None,
 ) -> Solution:
     """Step 3 for a solution of ``problem``: every leg planned (repairing Step 2 around pairs the planner
@@ -269,7 +268,7 @@ def plan_motion(
     if not solution.solved:
         return solution
     options = options or Step3Options()
-    planner = LegPlanner(problem.robot, options.budget, max_displacement, worker)
+    planner = LegPlanner(problem.robot, options.budget, worker=worker)
     legs = _Legs(problem, planner, seed)
     index = {int(t): r for r, t in enumerate(problem.layers.targets)}
     rows = np.array([index[int(t)] for t in solution.order], dtype=np.intp)

@@ -11,8 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError
-from .files import read_text
+from .errors import InputError, read_text
 from .paths import airbus_panel_csv
 from .validate import number
 

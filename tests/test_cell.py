@@ -178,6 +178,27 @@ def test_a_users_urdf_in_a_cell(tmp_path, panel):
     assert d["robot"] == spec["robot"]["urdf"] and "5 of 5" in report
 
 
+def test_the_built_in_drills_are_their_written_out_shapes():
+    """pistol_drill() equals the tool tests/data/vs060_pistol_plate.yaml spells out shape by shape (its TCP
+    and cylinders computed by hand from the drill's dimensions); side_drill's TCP is 0.12 m along x and
+    0.05 m up; a section that runs backwards is refused by name."""
+    from robotsp.end_effectors import drill, pistol_drill, side_drill
+
+    want = load_cell(Path(__file__).parent / "data" / "vs060_pistol_plate.yaml").robot.tool
+    got = pistol_drill()
+    np.testing.assert_allclose(got.tcp, want.tcp, atol=1e-12)
+    assert got.reference_angle == want.reference_angle
+    for a, b in zip(got.shapes, want.shapes, strict=True):
+        assert a.name == b.name and a.kind == b.kind
+        np.testing.assert_allclose(a.size, b.size, atol=1e-12)
+        np.testing.assert_allclose(a.pose, b.pose, atol=1e-12)
+    side = side_drill()
+    np.testing.assert_array_equal(side.tcp[:3, 3], [0.12, 0, 0.05])
+    np.testing.assert_array_equal(side.tcp[:3, :3], np.eye(3))
+    with pytest.raises(InputError, match="my_drill: need axis_height > 0"):
+        drill("my_drill", 0.05, ("mount", 0.03), (("bit", 0.004, 0.1, 0.05),))
+
+
 # --------------------------------------------------------------------------- mesh obstacles
 def fin_cell(folder: Path, clearance: float, fin: bool = True) -> Path:
     """A VS060 cell of boxes and cylinders (tests/data/vs060_pistol_plate.yaml) with a clearance, plus (if

@@ -186,6 +186,26 @@ def test_collisions_and_clearance_equal_brute_force(good, cell):
     assert len(free) > 5 and not hits and model.clearance(P)[0] == pytest.approx(best, abs=1e-12)
 
 
+def test_turned_obstacles_give_the_brute_force_answers_too(cell):
+    """With every obstacle turned about the robot's base (the bounds then work in the obstacles' own frames,
+    where world boxes would be loose), the pruned searches still give what checking every pair gives."""
+    import dataclasses
+
+    from scipy.spatial.transform import Rotation
+
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_euler("zyx", [0.6, 0.15, -0.1]).as_matrix()
+    turned = [dataclasses.replace(o, pose=T @ o.pose) for o in cell.obstacles]
+    model = FclModel(cell.robot, turned)
+    R = np.random.default_rng(1).uniform(cell.robot.lower, cell.robot.upper, (40, cell.robot.dof))
+    P = model.poses(R)
+    hits, _ = _brute_force(model, P)
+    assert hits and set(model.collisions(P)) == hits
+    free = [n for n in range(len(P)) if not any(h[0] == n for h in hits)]
+    hits, best = _brute_force(model, P[free])
+    assert len(free) > 5 and not hits and model.clearance(P[free])[0] == pytest.approx(best, abs=1e-12)
+
+
 @pytest.mark.parametrize("name", ["airbus_vs060", "airbus_ur5"])
 def test_the_checker_checks_every_pair_the_planner_checks(name):
     """Every pair of bodies the planner checks (its collision pairs, by link, tool or obstacle) is checked
@@ -272,7 +292,8 @@ def test_cli_check_takes_the_solves_robot_options(tmp_path, capsys):
 
 def test_the_boxes_of_an_exact_mesh_bound_every_point_of_its_triangles(cell):
     """Random points on the jig's triangles (the paper cell's largest exact mesh) each lie in one of its
-    fine boxes and in one of its coarse boxes: the distance bound of the clearance search is a lower bound."""
+    fine boxes and in one of its coarse boxes (in the mesh's frame): the clearance search's distance bound is
+    a lower bound."""
     import trimesh
 
     model = FclModel(cell.robot, cell.obstacles)
@@ -280,7 +301,7 @@ def test_the_boxes_of_an_exact_mesh_bound_every_point_of_its_triangles(cell):
     jig = next(s for s in cell.obstacles if "jig" in s.name)
     mesh = trimesh.load(str(jig.mesh), force="mesh")
     points, _ = trimesh.sample.sample_surface(mesh, 4000, seed=0)
-    points = points * np.asarray(jig.scale) @ jig.pose[:3, :3].T + jig.pose[:3, 3]
+    points = points * np.asarray(jig.scale)  # the boxes are in the mesh's own frame
     for c, h in ((fc, fh), (cc, ch)):
         inside = (np.abs(points[:, None] - c) <= h + 1e-12).all(axis=-1).any(axis=1)
         assert inside.all()

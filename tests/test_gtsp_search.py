@@ -302,11 +302,15 @@ def test_search_params_are_validated_and_stats_are_typed():
     res = improve(layers, home, cost, np.arange(25), points=pts, time_limit=None, rounds=30, seed=2)
     s = res.stats
     assert isinstance(s, SearchStats) and s.rounds == 30 and s.seed == 2
-    assert res.info["moves"] == {"two_opt": s.two_opt, "or_opt": s.or_opt, "swap": s.swap}
-    assert res.info["kicks"] == {"double_bridge": s.double_bridge, "configuration": s.configuration_kicks}
-    assert s.two_opt + s.or_opt + s.swap > 0 and s.evaluations >= s.two_opt + s.or_opt + s.swap
+    m = s.moves
+    assert res.info["moves"] == {"two_opt": m.two_opt, "or_opt": m.or_opt, "swap": m.swap}
+    assert res.info["kicks"] == {
+        "double_bridge": s.kicks.double_bridge,
+        "configuration": s.kicks.configuration,
+    }
+    assert m.two_opt + m.or_opt + m.swap > 0 and s.evaluations >= m.two_opt + m.or_opt + m.swap
     assert s.phases[0] == ("start", res.start_cost) and s.phases[-1] == ("iterated", res.cost)
     for move, field in ((Move.TWO_OPT, "two_opt"), (Move.OR_OPT, "or_opt"), (Move.SWAP, "swap")):
         only = improve(layers, home, cost, np.arange(25), points=pts, time_limit=None, rounds=5, moves=move)
-        counts = {f: getattr(only.stats, f) for f in ("two_opt", "or_opt", "swap")}
+        counts = {f: getattr(only.stats.moves, f) for f in ("two_opt", "or_opt", "swap")}
         assert counts[field] > 0 and sum(counts.values()) == counts[field], (move, counts)

@@ -176,7 +176,7 @@ def test_signals_and_exhaustion_are_one_line(monkeypatch, capsys, error, code, n
     def stop(args):
         raise error
 
-    monkeypatch.setattr(cli, "cmd_tsp", stop)
+    monkeypatch.setattr(cli.tsp, "run", stop)
     got = main(["tsp", "--first", "2"])
     one_line(got, capsys.readouterr().err, needle, code)
 

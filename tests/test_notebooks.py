@@ -1,6 +1,8 @@
 """The paper notebooks: committed clean with a papermill parameters cell, and each runs end to end with tiny
 parameters (notebooks/params/tiny/) into a temporary directory, producing its CSV and figure files."""
 
+import hashlib
+import time
 from pathlib import Path
 
 import nbformat
@@ -8,6 +10,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from robotsp import provenance
 from robotsp.paths import project_root
 
 papermill = pytest.importorskip("papermill")
@@ -130,13 +133,22 @@ def test_parameter_files_only_name_parameters_the_notebook_has():
 @pytest.mark.parametrize("name", list(PAPER_NOTEBOOKS))
 def test_paper_notebook_runs_and_writes_its_results_and_figures(name, tmp_path):
     """With tiny parameters the notebook writes <results_dir>/<name>.csv with the expected columns and
-    non-empty data, <figures_dir>/<name>*.pdf and .png (non-empty), and its LaTeX tables."""
+    non-empty data, each with a sidecar naming the notebook, the injected parameters (not the defaults), a
+    wall time within the run and the CSV's hash; <figures_dir>/<name>*.pdf and .png (non-empty), and its
+    LaTeX tables."""
     results, figures = tmp_path / "results", tmp_path / "figures"
+    t0 = time.monotonic()
     _execute(name, tmp_path, results_dir=str(results), figures_dir=str(figures))
+    elapsed = time.monotonic() - t0
+    injected = {**_tiny(name), "results_dir": str(results), "figures_dir": str(figures)}
     csvs, stems, tables = PAPER_NOTEBOOKS[name]
     for result, columns in csvs.items():
         df = pd.read_csv(results / f"{result}.csv")
         assert len(df) > 0 and set(columns) <= set(df.columns), result
+        side = provenance.read_sidecar(results / f"{result}.json")  # the run as papermill injected it
+        assert side.notebook == name and 0 < side.wall_time < elapsed, result
+        assert {k: side.parameters[k] for k in injected} == injected, result
+        assert side.sha256 == hashlib.sha256((results / f"{result}.csv").read_bytes()).hexdigest(), result
         for col in FILLED[result]:
             assert df[col].notna().any(), f"{result}.{col} is all missing"
     for stem in stems:

@@ -287,34 +287,19 @@ def test_saved_figures_carry_the_commit_and_redraw_identically(tmp_path):
     assert (tmp_path / "b" / "fig.pdf").read_bytes() == data
 
 
-def test_notebook_run_records_the_injected_parameters(tmp_path):
-    """01_tsp_solvers run by papermill with injected parameters writes tsp_solvers.json naming the notebook,
-    the
-    injected values (not the defaults), a wall time within the run's duration, and the CSV's hash."""
+def test_every_notebooks_parameters_are_the_names_papermill_reads(tmp_path):
+    """start records, for every notebook, exactly the parameters papermill's own reader finds in its cell
+    tagged ``parameters``, in its order (robotsp reads the cell without importing papermill); a parameters
+    cell that is not Python is named. The values papermill injects reach the sidecars: test_notebooks."""
     papermill = pytest.importorskip("papermill")
-    results = tmp_path / "results"
-    t0 = time.monotonic()
-    papermill.execute_notebook(
-        str(REPO_ROOT / "notebooks" / "01_tsp_solvers.ipynb"),
-        str(tmp_path / "out.ipynb"),
-        kernel_name="python3",
-        cwd=str(REPO_ROOT),
-        progress_bar=False,
-        parameters={
-            "sizes": [5],
-            "solvers": ["two_opt", "rnn"],
-            "n_jobs": 1,
-            "results_dir": str(results),
-            "figures_dir": str(tmp_path / "fig"),
-        },
-    )
-    elapsed = time.monotonic() - t0
-    p = provenance.read_sidecar(results / "tsp_solvers.json")
-    assert p.notebook == "01_tsp_solvers"
-    assert p.parameters["sizes"] == [5] and p.parameters["solvers"] == ["two_opt", "rnn"]
-    assert p.parameters["results_dir"] == str(results) and p.parameters["time_limit"] == 120.0
-    assert 0 < p.wall_time < elapsed
-    assert p.sha256 == hashlib.sha256((results / "tsp_solvers.csv").read_bytes()).hexdigest()
+    books = sorted((REPO_ROOT / "notebooks").glob("*.ipynb"))
+    assert len(books) >= 8
+    for path in books:
+        names = list(papermill.inspect_notebook(str(path)))
+        run = provenance.start(path, dict.fromkeys(names, 0))
+        assert list(run.parameters) == names, path.name
+    with pytest.raises(InputError, match="bad.ipynb: its parameters cell is not Python"):
+        provenance.start(_notebook(tmp_path / "bad.ipynb", "sizes = [1,\n"), {})
 
 
 def test_every_notebook_that_saves_starts_its_own_run():

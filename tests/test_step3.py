@@ -75,7 +75,7 @@ class FakePlanner:
     slow = staticmethod(lambda qa, qb: False)
     calls: list = []
 
-    def __init__(self, robot, budget, max_displacement, worker):
+    def __init__(self, robot, budget, worker=None):
         self.robot, self.budget = robot, budget
         self.cpu = {"plan": 0.0, "timeparam": 0.0}
 

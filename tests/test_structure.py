@@ -241,6 +241,24 @@ def test_cli_forwards_every_declared_method_option():
     }
 
 
+def test_every_subcommand_takes_its_help_from_its_module_docstring():
+    """``robotsp --help`` lists each module of SUBCOMMANDS by its name with its docstring's first line, and
+    its own --help shows the rest as the description (the exit codes, for check)."""
+    import argparse
+
+    from robotsp.cli import SUBCOMMANDS, build_parser
+
+    action = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    helps = {c.dest: c.help for c in action._choices_actions}
+    assert list(helps) == ["solve", "tsp", "viz", "check", "pairs"]
+    for module in SUBCOMMANDS:
+        name = module.__name__.rpartition(".")[2]
+        first, _, rest = module.__doc__.partition("\n\n")
+        assert helps[name] == first and "\n" not in first and 20 < len(first) < 100, name
+        assert action.choices[name].description == (rest.strip() or None), name
+    assert "Exit 0 = pass, 1 = a violation, 2 = bad input." in action.choices["check"].format_help()
+
+
 def _module_map(text: str) -> set[str]:
     """The paths of robotsp/ and tools/ named in the last column of CONTRIBUTING.md's "Where things live"."""
     section = text.split("## Where things live", 1)[1].split("\n## ", 1)[0]

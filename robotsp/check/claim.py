@@ -11,8 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, shown
-from .text import read_text
+from ..errors import InputError, read_text, shown
 
 #: the largest magnitude of any number in a solution (m, rad, s)
 MAX_MAGNITUDE = 1e6
@@ -68,7 +67,7 @@ def parse_solution(text: str, where: str = "solution file") -> dict:
 def read_solution(path) -> dict:
     """The JSON of a solution file (InputError naming the file and line of a fault)."""
     path = Path(path)
-    return parse_solution(read_text(path, "solution"), f"solution file {path}")
+    return parse_solution(read_text(path, "solution file"), f"solution file {path}")
 
 
 def array(value, key: str, shape: tuple) -> np.ndarray:

@@ -53,6 +53,8 @@ class FclModel:
         self.tcp = np.asarray(robot.tool.tcp, float)
         self.bodies = self._bodies(robot, urdf, groups, obstacles)
         self.parts = self._parts(robot.obstacles if obstacles is None else obstacles)
+        self._center = np.stack([b.center for b in self.bodies])
+        self._half = np.stack([b.half for b in self.bodies])
         skip = {frozenset((groups.find(p), groups.find(c))) for t, p, c, _, _ in urdf.joints.values()}
         skip |= {frozenset((groups.find(a), groups.find(b))) for a, b in srdf_pairs(desc.srdf_path)
                  if a in urdf.collisions and b in urdf.collisions}  # fmt: skip
@@ -85,15 +87,14 @@ class FclModel:
         return bodies
 
     def _parts(self, obstacles) -> dict[int, tuple]:
-        """Body index -> world boxes that bound each exact mesh obstacle piecewise: (coarse centres, coarse
-        half extents, fine centres, fine half extents); each coarse box bounds consecutive fine ones."""
+        """Body index -> boxes in the mesh's own frame that bound each exact mesh obstacle piecewise: (coarse
+        centres, coarse half extents, fine centres, fine half extents); each coarse box bounds consecutive
+        fine ones."""
         first = len(self.bodies) - len(obstacles)
         out = {}
         for k, s in enumerate(obstacles):
             if s.kind.value == "mesh" and s.exact:
                 c, h = mesh_parts(s.mesh, s.scale)
-                T = np.asarray(s.pose, float)
-                c, h = c @ T[:3, :3].T + T[:3, 3], h @ np.abs(T[:3, :3]).T
                 starts = np.arange(0, len(c), -(-len(c) // COARSE))
                 lo, hi = np.minimum.reduceat(c - h, starts), np.maximum.reduceat(c + h, starts)
                 out[first + k] = ((lo + hi) / 2, (hi - lo) / 2, c, h)
@@ -169,14 +170,14 @@ class FclModel:
             > 0
         )
 
-    def _boxes(self, P: np.ndarray, which=None) -> tuple[np.ndarray, np.ndarray]:
-        """World AABBs (centres, half extents), each (N, B, 3), of the bodies at poses P (N, B, 4, 4), or
-        of the bodies ``which`` at their poses P (N, len(which), 4, 4)."""
-        bodies = self.bodies if which is None else [self.bodies[k] for k in which]
-        c = np.stack([b.center for b in bodies])
-        h = np.stack([b.half for b in bodies])
-        R = P[..., :3, :3]
-        return np.einsum("nbij,bj->nbi", R, c) + P[..., :3, 3], np.einsum("nbij,bj->nbi", np.abs(R), h)
+    def _box_in(self, Ti: np.ndarray, Tj: np.ndarray, i: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The boxes (centres, half extents) of bodies ``i`` at poses ``Ti``, as boxes aligned with the frames
+        at poses ``Tj`` (poses (..., K, 4, 4), ``i`` (K,)): each holds its body, however the two turn."""
+        c, h = self._center[i], self._half[i]
+        Rj = Tj[..., :3, :3]
+        R = np.swapaxes(Rj, -1, -2) @ Ti[..., :3, :3]
+        t = np.einsum("...ji,...j->...i", Rj, Ti[..., :3, 3] - Tj[..., :3, 3])
+        return np.einsum("...ij,...j->...i", R, c) + t, np.einsum("...ij,...j->...i", np.abs(R), h)
 
     @staticmethod
     def _box_gap(c, h, cb, hb):
@@ -184,37 +185,73 @@ class FclModel:
         return np.linalg.norm(np.maximum(np.abs(c - cb) - h - hb, 0.0), axis=-1).min(axis=-1)
 
     def _gaps(self, P: np.ndarray, pairs: np.ndarray) -> np.ndarray:
-        """(N, len(pairs)) distance between the world AABBs of each pair (0 where they overlap), the coarse
-        pieces of an exact mesh obstacle each its own box: a lower bound on the bodies' distance."""
-        c, h = self._boxes(P)
+        """(N, len(pairs)) lower bound on each pair's distance at the body poses P (0 where the bound finds
+        them overlapping). Two moving bodies: the larger of the gaps between one's box and the other's box
+        turned into its frame. A body and an obstacle: the gap between the obstacle's own box, in its frame,
+        and the body's world box turned into that frame; an exact mesh obstacle's coarse pieces too."""
+        B = len(self.bodies)
+        fixed = np.array([b.frame < 0 for b in self.bodies])
         i, j = pairs[:, 0], pairs[:, 1]
-        gap = np.linalg.norm(np.maximum(np.abs(c[:, i] - c[:, j]) - h[:, i] - h[:, j], 0.0), axis=-1)
-        for b, (cb, hb, _, _) in self.parts.items():
-            for side in (0, 1):
-                cols = np.flatnonzero(pairs[:, side] == b)
-                if not len(cols):
-                    continue
-                m = pairs[cols, 1 - side]
-                for s in range(0, len(P), BLOCK):
-                    rows = slice(s, s + BLOCK)
-                    gap[rows, cols] = self._box_gap(c[rows, m, None], h[rows, m, None], cb, hb)
+        moving = np.flatnonzero(~fixed[i] & ~fixed[j])
+        gap = np.empty((len(P), len(pairs)))
+        for s in range(0, len(P), BLOCK):
+            Pb = P[s : s + BLOCK]
+            cw, hw = self._box_in(Pb, np.broadcast_to(np.eye(4), Pb.shape), np.arange(B))  # world boxes
+            if len(moving):
+                a, b = i[moving], j[moving]
+                c, h = self._box_in(Pb[:, a], Pb[:, b], a)
+                g = np.linalg.norm(np.maximum(np.abs(c - self._center[b]) - h - self._half[b], 0.0), axis=-1)
+                c, h = self._box_in(Pb[:, b], Pb[:, a], b)
+                g2 = np.linalg.norm(np.maximum(np.abs(c - self._center[a]) - h - self._half[a], 0.0), axis=-1)
+                gap[s : s + BLOCK, moving] = np.maximum(g, g2)
+            for o in np.flatnonzero(fixed):
+                for side in (0, 1):
+                    cols = np.flatnonzero(pairs[:, side] == o)
+                    if not len(cols):
+                        continue
+                    m = pairs[cols, 1 - side]
+                    T = self.bodies[o].offset
+                    R = T[:3, :3]
+                    c, h = (cw[:, m] - T[:3, 3]) @ R, hw[:, m] @ np.abs(R)
+                    gap[s : s + BLOCK, cols] = np.linalg.norm(
+                        np.maximum(np.abs(c - self._center[o]) - h - self._half[o], 0.0), axis=-1
+                    )
+                    if o in self.parts:
+                        part = self._box_gap(c[..., None, :], h[..., None, :], *self.parts[o][:2])
+                        gap[s : s + BLOCK, cols] = np.maximum(gap[s : s + BLOCK, cols], part)
         return gap
 
-    def _fine_gap(self, P: np.ndarray, n: int, i: int, j: int) -> float:
-        """The lower bound of ``_gaps`` for bodies i and j at sample n, with the fine pieces of an exact mesh
-        obstacle among them (0 for any other pair)."""
-        b, m = (i, j) if i in self.parts else (j, i)
-        if b not in self.parts:
-            return 0.0
-        c, h = self._boxes(P[n : n + 1, [m]], [m])
-        return float(self._box_gap(c[0], h[0], *self.parts[b][2:]))
+    def _fine_gaps(self, P: np.ndarray, n: np.ndarray, pairs: np.ndarray) -> np.ndarray:
+        """A tighter lower bound than ``_gaps`` for each body pair ``pairs[k]`` at sample ``n[k]``: the larger
+        of the gaps between one body's box and the other's box turned into its frame; for an exact mesh
+        obstacle, its fine pieces."""
+        out = np.empty(len(n))
+        for s in range(0, len(n), BLOCK):
+            r = slice(s, s + BLOCK)
+            a, b = pairs[r, 0], pairs[r, 1]
+            Pa, Pb = P[n[r], a], P[n[r], b]
+            c, h = self._box_in(Pa, Pb, a)
+            g = np.linalg.norm(np.maximum(np.abs(c - self._center[b]) - h - self._half[b], 0.0), axis=-1)
+            c, h = self._box_in(Pb, Pa, b)
+            g2 = np.linalg.norm(np.maximum(np.abs(c - self._center[a]) - h - self._half[a], 0.0), axis=-1)
+            out[r] = np.maximum(g, g2)
+        for o, (_, _, cf, hf) in self.parts.items():
+            for side in (0, 1):
+                rows = np.flatnonzero(pairs[:, side] == o)
+                for s in range(0, len(rows), BLOCK):
+                    r = rows[s : s + BLOCK]
+                    m = pairs[r, 1 - side]
+                    c, h = self._box_in(P[n[r], m], P[n[r], o], m)
+                    out[r] = np.maximum(out[r], self._box_gap(c[:, None], h[:, None], cf, hf))
+        return out
 
     def collisions(self, P: np.ndarray) -> list[tuple[int, int]]:
         """(sample, pair) of every pair in collision at the body poses P (N, B, 4, 4)."""
         if not len(self.pairs):
             return []
-        near = np.argwhere(self._gaps(P, self.pairs) <= 1e-9)
-        return [(int(n), int(k)) for n, k in near if self._collide(P[n], *self.pairs[k])]
+        n, k = np.nonzero(self._gaps(P, self.pairs) <= 1e-9)
+        near = self._fine_gaps(P, n, self.pairs[k]) <= 1e-9
+        return [(int(a), int(b)) for a, b in zip(n[near], k[near]) if self._collide(P[a], *self.pairs[b])]
 
     def in_collision(self, q) -> bool:
         """True where configuration q collides (any checked pair)."""
@@ -232,19 +269,28 @@ class FclModel:
         if touching:
             return 0.0, *touching[0]
         lb = self._gaps(P, self.pairs[pairs])
+        order = np.argsort(lb, axis=None)
+        bounds = lb.ravel()[order]
         best, where = np.inf, (-1, -1)
         req = fcl.DistanceRequest()
-        for flat in np.argsort(lb, axis=None):
-            n, kk = np.unravel_index(flat, lb.shape)
-            if lb[n, kk] >= best:
+        # in increasing order of the coarse bound, a block at a time; within a block, what the fine bound
+        # or the coarse bound rules out against the best so far is not measured (the best only decreases)
+        for s in range(0, len(order), BLOCK):
+            if bounds[s] >= best:
                 break
-            i, j = self.pairs[pairs[kk]]
-            if self._fine_gap(P, n, i, j) >= best:
-                continue
-            res = fcl.DistanceResult()
-            dist = fcl.distance(self._place(P[n], i), self._place(P[n], j), req, res)
-            if dist < best:
-                best, where = max(dist, 0.0), (int(n), int(pairs[kk]))
+            block = order[s : s + BLOCK][bounds[s : s + BLOCK] < best]
+            n, kk = np.unravel_index(block, lb.shape)
+            fine = self._fine_gaps(P, n, self.pairs[pairs[kk]])
+            for t in np.flatnonzero(fine < best):
+                if lb[n[t], kk[t]] >= best:
+                    break
+                if fine[t] >= best:
+                    continue
+                i, j = self.pairs[pairs[kk[t]]]
+                res = fcl.DistanceResult()
+                dist = fcl.distance(self._place(P[n[t]], i), self._place(P[n[t]], j), req, res)
+                if dist < best:
+                    best, where = max(dist, 0.0), (int(n[t]), int(pairs[kk[t]]))
         return best, *where
 
     def pair_names(self, k: int) -> tuple[str, str]:

@@ -9,8 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, shown
-from .text import read_text
+from ..errors import InputError, read_text, shown
 
 #: the largest rounding allowance any column gets (s or rad), however coarsely it was written: a file
 #: written with fewer than 5 decimals is checked as if it had 5
@@ -122,4 +121,4 @@ def read_trajectory(path) -> Samples:
     """Read a trajectory CSV (as ``robotsp solve --trajectory`` writes it); InputError naming the file,
     line and field of a fault."""
     path = Path(path)
-    return parse_trajectory(read_text(path, "trajectory"), f"trajectory file {path}")
+    return parse_trajectory(read_text(path, "trajectory file"), f"trajectory file {path}")

@@ -1,9 +1,9 @@
 """Command line: ``robotsp solve`` (the whole pipeline) and ``robotsp tsp`` (Step 1 alone), a short summary on
 stdout and the JSON where asked (``--out FILE``, ``--out -``); ``robotsp viz`` (a saved solution as a static
 page and a still); ``robotsp check`` (an independent verdict on a solution and its trajectory); ``robotsp
-pairs`` (the link pairs left unchecked, as an SRDF). Each subcommand is a module of this package with its
-parser and its ``cmd_*``. The cell is ``--cell`` (a file or a shipped cell), else the default cell with the
-arm of the robot options.
+pairs`` (the link pairs left unchecked, as an SRDF). Each subcommand is a module of this package, listed in
+``SUBCOMMANDS``: its docstring is its help, ``add_arguments`` its options, ``run`` the command. The cell is
+``--cell`` (a file or a shipped cell), else the default cell with the arm of the robot options.
 
 Exit codes: 0 = a complete answer; 1 = incomplete (legs not planned, a method stopped without an answer,
 an output that could not be made, out of memory) unless ``--allow-incomplete``; 2 = bad input; 130 =
@@ -21,7 +21,7 @@ import sys
 import numpy as np
 
 from ..errors import InputError, RobotspError, shown
-from .check import add_check_parser, cmd_check
+from . import check, pairs, solve, tsp, viz
 from .common import (
     EXIT_BAD_INPUT,
     EXIT_COMPLETE,
@@ -34,23 +34,26 @@ from .common import (
     _robot_list,
     check_options,
 )
-from .pairs import add_pairs_parser, cmd_pairs
-from .solve import STEP3_STAGES, _method_options, add_solve_parser, cmd_solve, solve_summary
-from .tsp import add_tsp_parser, cmd_tsp
-from .viz import add_viz_parser, cmd_viz
+from .solve import STEP3_STAGES, _method_options, solve_summary
+
+#: the subcommands in the order ``robotsp --help`` lists them, each named after its module
+SUBCOMMANDS = (solve, tsp, viz, check, pairs)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``robotsp`` parser: one subcommand a module, each run by its ``cmd_*`` of this package."""
+    """The ``robotsp`` parser: a subcommand per module of ``SUBCOMMANDS``, its help the module's docstring
+    (the first line, then the description)."""
     p = _Parser(
         prog="robotsp", description="RoboTSP: robotic task sequencing (order + configurations + motion)."
     )
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    add_solve_parser(sub).set_defaults(func=cmd_solve)
-    add_tsp_parser(sub).set_defaults(func=cmd_tsp)
-    add_viz_parser(sub).set_defaults(func=cmd_viz)
-    add_check_parser(sub).set_defaults(func=cmd_check)
-    add_pairs_parser(sub).set_defaults(func=cmd_pairs)
+    for module in SUBCOMMANDS:
+        help_line, _, description = (module.__doc__ or "").strip().partition("\n\n")
+        c = sub.add_parser(
+            module.__name__.rpartition(".")[2], help=help_line, description=description or None
+        )
+        module.add_arguments(c)
+        c.set_defaults(func=module.run)
     return p
 
 
@@ -104,14 +107,10 @@ __all__ = [
     "MAX_FPS",
     "MIN_DT",
     "STEP3_STAGES",
+    "SUBCOMMANDS",
     "_method_options",
     "build_parser",
     "check_options",
-    "cmd_check",
-    "cmd_pairs",
-    "cmd_solve",
-    "cmd_tsp",
-    "cmd_viz",
     "main",
     "solve_summary",
 ]

@@ -1,4 +1,9 @@
-"""``robotsp check``: an independent verdict on a saved solution and its trajectory."""
+"""an independent verdict on a solution and its trajectory (collisions, limits, targets, time)
+
+Check every sample of a trajectory with a collision model of its own (python-fcl over the meshes): no
+collision, joint positions, velocities and accelerations within limits, every target reached in order, the
+stated execution time. Exit 0 = pass, 1 = a violation, 2 = bad input.
+"""
 
 from __future__ import annotations
 
@@ -8,21 +13,13 @@ import sys
 from .common import EXIT_COMPLETE, EXIT_INCOMPLETE, _add_saved_solution, _cell
 
 
-def add_check_parser(sub) -> argparse.ArgumentParser:
-    """The ``check`` subcommand: the saved solution, its trajectory, the arm it was made for."""
-    c = sub.add_parser(
-        "check",
-        help="an independent verdict on a solution and its trajectory (collisions, limits, targets, time)",
-        description="Check every sample of a trajectory with a collision model of its own (python-fcl "
-        "over the meshes): no collision, joint positions, velocities and accelerations within limits, every "
-        "target reached in order, the stated execution time. Exit 0 = pass, 1 = a violation, 2 = bad input.",
-    )
+def add_arguments(c: argparse.ArgumentParser) -> None:
+    """Its options: the saved solution, its trajectory, the arm it was made for."""
     _add_saved_solution(c)
     c.add_argument("trajectory", metavar="TRAJECTORY.csv", help="its trajectory (robotsp solve --trajectory)")
-    return c
 
 
-def cmd_check(args) -> int:
+def run(args) -> int:
     from ..check import check, read_solution, read_trajectory
 
     solution = read_solution(args.solution)

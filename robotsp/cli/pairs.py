@@ -1,4 +1,9 @@
-"""``robotsp pairs``: the link pairs left unchecked, derived for an arm and written as an SRDF."""
+"""derive the link pairs that need no collision check and write them as an SRDF
+
+Derive, as MoveIt's Setup Assistant does, the link pairs robotsp leaves unchecked (adjacent, in contact at
+home, always in collision over a seeded sample; never in collision with --skip-never) and write them as an
+SRDF to read, edit and pass back (--srdf, robot.srdf). A given SRDF is ignored here.
+"""
 
 from __future__ import annotations
 
@@ -9,25 +14,16 @@ from pathlib import Path
 from .common import EXIT_COMPLETE, _add_robot_options, _cell, _positive_int
 
 
-def add_pairs_parser(sub) -> argparse.ArgumentParser:
-    """The ``pairs`` subcommand: the arm, the sample, the output."""
-    r = sub.add_parser(
-        "pairs",
-        help="derive the link pairs that need no collision check and write them as an SRDF",
-        description="Derive, as MoveIt's Setup Assistant does, the link pairs robotsp leaves unchecked "
-        "(adjacent, in contact at home, always in collision over a seeded sample; never in collision with "
-        "--skip-never) and write them as an SRDF to read, edit and pass back (--srdf, robot.srdf). A given "
-        "SRDF is ignored here.",
-    )
+def add_arguments(r: argparse.ArgumentParser) -> None:
+    """Its options: the arm, the sample, the output."""
     _add_robot_options(r, "the arm whose pairs to derive")
     r.add_argument("--samples", type=_positive_int, default=1000, help="configurations sampled")
     r.add_argument("--seed", type=int, default=0, help="seed of the sample")
     r.add_argument("--skip-never", action="store_true", help="also leave out pairs never in collision")
     r.add_argument("--out", metavar="FILE.srdf", help="write the SRDF here instead of stdout")
-    return r
 
 
-def cmd_pairs(args) -> int:
+def run(args) -> int:
     from ..collision_pairs import PairSettings, srdf_text
     from ..robot import rederived
 

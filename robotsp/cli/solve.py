@@ -1,5 +1,9 @@
-"""``robotsp solve``: the whole pipeline (Steps 1-3) on the targets and arm the options name, its summary,
-outputs and exit code."""
+"""solve a task sequencing problem and write the solution as JSON
+
+The whole pipeline on the targets and arm the options name: Step 1 (the task-space tour), Step 2 (the best
+configuration per target), Step 3 (collision-free, time-optimal legs); a summary on stdout, the JSON and
+the trajectory where asked. Exit 0 = complete, 1 = incomplete, 2 = bad input.
+"""
 
 from __future__ import annotations
 
@@ -25,16 +29,14 @@ from .common import (
 STEP3_STAGES = ("plan", "timeparam")
 
 
-def add_solve_parser(sub) -> argparse.ArgumentParser:
-    """The ``solve`` subcommand: the targets, the arm, the method, Step 3 and the outputs."""
-    s = sub.add_parser("solve", help="solve a task sequencing problem and write the solution as JSON")
+def add_arguments(s: argparse.ArgumentParser) -> None:
+    """Its options: the targets, the arm, the method, Step 3 and the outputs."""
     _add_task_options(s)
     _add_robot_options(s)
     _add_sequencing_options(s)
     _add_step3_options(s)
     _add_output_options(s)
     _add_method_flags(s)
-    return s
 
 
 def _add_sequencing_options(s) -> None:
@@ -191,7 +193,7 @@ def _add_method_flags(s) -> None:
                 s.add_argument(flag, type=kind, default=None, help=what)
 
 
-def cmd_solve(args) -> int:
+def run(args) -> int:
     from ..methods import METHODS, solve
     from ..metrics import METRICS
 

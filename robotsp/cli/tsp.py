@@ -1,4 +1,8 @@
-"""``robotsp tsp``: Step 1 alone, the task-space tour from the arm's home (or over the targets only)."""
+"""solve the task-space TSP alone (Step 1)
+
+The task-space tour from the arm's home through the targets (or over the targets only, --no-home), a
+summary on stdout and the tour's JSON where asked (--out).
+"""
 
 from __future__ import annotations
 
@@ -9,11 +13,10 @@ import numpy as np
 from .common import EXIT_COMPLETE, _add_robot_options, _add_task_options, _emit, _files_line, _inputs, _say
 
 
-def add_tsp_parser(sub) -> argparse.ArgumentParser:
-    """The ``tsp`` subcommand: the targets, the solver, the arm whose home starts the tour, the output."""
+def add_arguments(t: argparse.ArgumentParser) -> None:
+    """Its options: the targets, the solver, the arm whose home starts the tour, the output."""
     from ..tsp import TSP_SOLVERS
 
-    t = sub.add_parser("tsp", help="solve the task-space TSP alone (Step 1)")
     _add_task_options(t)
     t.add_argument("--solver", default="two_opt", help=f"one of {', '.join(TSP_SOLVERS.names())}")
     _add_robot_options(t, "the arm whose home is the tour's start")
@@ -23,10 +26,9 @@ def add_tsp_parser(sub) -> argparse.ArgumentParser:
     t.add_argument("--time-limit", type=float, default=None, help="time limit for the exact solver (s)")
     t.add_argument("--out", metavar="FILE.json", help="write the tour's JSON here (- for stdout)")
     t.add_argument("--quiet", action="store_true", help="print no summary")
-    return t
 
 
-def cmd_tsp(args) -> int:
+def run(args) -> int:
     from ..tsp import TSP_SOLVERS, solve_tsp
 
     TSP_SOLVERS.get(args.solver)

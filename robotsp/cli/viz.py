@@ -1,4 +1,9 @@
-"""``robotsp viz``: a saved solution drawn as a self-contained page and/or a still, without solving."""
+"""draw a saved solution as a self-contained page and/or a still (no solving)
+
+Draw a solution saved by `robotsp solve --out` as a self-contained animated page (--html) and a still of it
+(--png, headless Chromium: make chromium), without solving again. Without a FILE, each goes next to the
+solution (SOLUTION.html, SOLUTION.png).
+"""
 
 from __future__ import annotations
 
@@ -10,15 +15,8 @@ from ..errors import InputError
 from .common import EXIT_COMPLETE, _add_saved_solution, _cell
 
 
-def add_viz_parser(sub) -> argparse.ArgumentParser:
-    """The ``viz`` subcommand: the saved solution and trajectory, the arm, the page, the still."""
-    v = sub.add_parser(
-        "viz",
-        help="draw a saved solution as a self-contained page and/or a still (no solving)",
-        description="Draw a solution saved by `robotsp solve --out` as a self-contained animated page "
-        "(--html) and a still of it (--png, headless Chromium: make chromium), without solving again. "
-        "Without a FILE, each goes next to the solution (SOLUTION.html, SOLUTION.png).",
-    )
+def add_arguments(v: argparse.ArgumentParser) -> None:
+    """Its options: the saved solution and trajectory, the arm, the page, the still."""
     _add_saved_solution(v)
     v.add_argument("--trajectory", metavar="CSV", help="its trajectory to animate (solve --trajectory)")
     v.add_argument("--html", nargs="?", const="", metavar="FILE", help="write the page (or SOLUTION.html)")
@@ -26,10 +24,9 @@ def add_viz_parser(sub) -> argparse.ArgumentParser:
     v.add_argument("--at", type=float, default=0.5, help="the still's moment, as a fraction of the animation")
     v.add_argument("--fps", type=float, default=30.0, help="animation frame rate")
     v.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    return v
 
 
-def cmd_viz(args) -> int:
+def run(args) -> int:
     """Draw a saved solution (its trajectory when given, else a stand-in motion): page, still or both."""
     import tempfile
 

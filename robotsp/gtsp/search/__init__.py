@@ -13,13 +13,25 @@ once into a pool (``pool``), and a move may only create legs between pooled pair
 numba kernel: its state (``tour``), the moves (``moves``), the iterated local search (``local_search``); the
 Python side is ``driver``."""
 
-from .driver import MAX_TARGETS, SearchParams, SearchResult, SearchStats, improve, tour_cost, warm_up
+from .driver import (
+    MAX_TARGETS,
+    KickCounts,
+    MoveCounts,
+    SearchParams,
+    SearchResult,
+    SearchStats,
+    improve,
+    tour_cost,
+    warm_up,
+)
 from .moves import ALL_MOVES, Move
 
 __all__ = [
     "ALL_MOVES",
     "MAX_TARGETS",
+    "KickCounts",
     "Move",
+    "MoveCounts",
     "SearchParams",
     "SearchResult",
     "SearchStats",

@@ -90,6 +90,23 @@ def _move_mask(moves: Collection[Move] | Move) -> Move:
 
 
 @dataclass(frozen=True)
+class MoveCounts:
+    """Improving moves a search applied, by kind."""
+
+    two_opt: int = 0
+    or_opt: int = 0
+    swap: int = 0
+
+
+@dataclass(frozen=True)
+class KickCounts:
+    """Kicks a search applied: double bridges of the tour, and configuration kicks (a target's choice)."""
+
+    double_bridge: int = 0
+    configuration: int = 0
+
+
+@dataclass(frozen=True)
 class SearchStats:
     """What a search did: rounds, applied moves and kicks, events, cluster optimisations, the cost after
     each phase and the anytime curve (CPU s from entry, best cost), and where the CPU time went."""
@@ -97,11 +114,8 @@ class SearchStats:
     seed: int
     neighbours: int
     rounds: int = 0
-    two_opt: int = 0
-    or_opt: int = 0
-    swap: int = 0
-    double_bridge: int = 0
-    configuration_kicks: int = 0
+    moves: MoveCounts = MoveCounts()
+    kicks: KickCounts = KickCounts()
     events: int = 0
     cluster_opt: int = 0
     improving_rounds: int = 0
@@ -117,10 +131,8 @@ class SearchStats:
     cpu_time: float = 0.0
 
     def as_dict(self) -> dict:
-        """The statistics as plain JSON-ready values, moves and kicks grouped."""
+        """The statistics as plain JSON-ready values."""
         d = asdict(self)
-        d["moves"] = {k: d.pop(k) for k in ("two_opt", "or_opt", "swap")}
-        d["kicks"] = {"double_bridge": d.pop("double_bridge"), "configuration": d.pop("configuration_kicks")}
         d["phases"], d["anytime"] = [tuple(p) for p in self.phases], [tuple(a) for a in self.anytime]
         return d
 
@@ -409,11 +421,8 @@ def _improve(
     stats = SearchStats(
         **base,
         rounds=int(c[Count.ROUNDS]),
-        two_opt=int(c[Count.TWO_OPT]),
-        or_opt=int(c[Count.OR_OPT]),
-        swap=int(c[Count.SWAP]),
-        double_bridge=int(c[Count.BRIDGE]),
-        configuration_kicks=int(c[Count.MODE]),
+        moves=MoveCounts(int(c[Count.TWO_OPT]), int(c[Count.OR_OPT]), int(c[Count.SWAP])),
+        kicks=KickCounts(int(c[Count.BRIDGE]), int(c[Count.MODE])),
         events=int(c[Count.EVENTS]),
         cluster_opt=int(c[Count.CLUSTER]),
         improving_rounds=int(c[Count.IMPROVED]),
