@@ -1,5 +1,5 @@
 """The numba kernels (Step 1's tour search, RoboTSP+'s GTSP search) compiled ahead into numba's on-disk cache:
-``make install`` runs ``python -m robotsp.kernels`` once, so that no later process spends the minute of
+``make test`` runs ``python -m robotsp.kernels`` before the tests, so that no test process spends the minute of
 compiling them (several processes starting at once would each compile them)."""
 
 from __future__ import annotations
