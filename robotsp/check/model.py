@@ -180,9 +180,17 @@ class FclModel:
         return np.einsum("...ij,...j->...i", R, c) + t, np.einsum("...ij,...j->...i", np.abs(R), h)
 
     @staticmethod
-    def _box_gap(c, h, cb, hb):
-        """Distance between the box (c, h) and the nearest of the boxes (cb, hb), each (..., 3)."""
-        return np.linalg.norm(np.maximum(np.abs(c - cb) - h - hb, 0.0), axis=-1).min(axis=-1)
+    def _gap(c, h, cb, hb):
+        """Distance between boxes (c, h) and (cb, hb) of one frame (centres, half extents: (..., 3))."""
+        return np.linalg.norm(np.maximum(np.abs(c - cb) - h - hb, 0.0), axis=-1)
+
+    def _pair_gap(self, Pa: np.ndarray, Pb: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """A lower bound on the distance of bodies ``a`` and ``b`` at poses Pa and Pb: the larger of the gaps
+        between one's box and the other's box turned into its frame."""
+        c, h = self._box_in(Pa, Pb, a)
+        g = self._gap(c, h, self._center[b], self._half[b])
+        c, h = self._box_in(Pb, Pa, b)
+        return np.maximum(g, self._gap(c, h, self._center[a], self._half[a]))
 
     def _gaps(self, P: np.ndarray, pairs: np.ndarray) -> np.ndarray:
         """(N, len(pairs)) lower bound on each pair's distance at the body poses P (0 where the bound finds
@@ -199,11 +207,7 @@ class FclModel:
             cw, hw = self._box_in(Pb, np.broadcast_to(np.eye(4), Pb.shape), np.arange(B))  # world boxes
             if len(moving):
                 a, b = i[moving], j[moving]
-                c, h = self._box_in(Pb[:, a], Pb[:, b], a)
-                g = np.linalg.norm(np.maximum(np.abs(c - self._center[b]) - h - self._half[b], 0.0), axis=-1)
-                c, h = self._box_in(Pb[:, b], Pb[:, a], b)
-                g2 = np.linalg.norm(np.maximum(np.abs(c - self._center[a]) - h - self._half[a], 0.0), axis=-1)
-                gap[s : s + BLOCK, moving] = np.maximum(g, g2)
+                gap[s : s + BLOCK, moving] = self._pair_gap(Pb[:, a], Pb[:, b], a, b)
             for o in np.flatnonzero(fixed):
                 for side in (0, 1):
                     cols = np.flatnonzero(pairs[:, side] == o)
@@ -213,11 +217,9 @@ class FclModel:
                     T = self.bodies[o].offset
                     R = T[:3, :3]
                     c, h = (cw[:, m] - T[:3, 3]) @ R, hw[:, m] @ np.abs(R)
-                    gap[s : s + BLOCK, cols] = np.linalg.norm(
-                        np.maximum(np.abs(c - self._center[o]) - h - self._half[o], 0.0), axis=-1
-                    )
+                    gap[s : s + BLOCK, cols] = self._gap(c, h, self._center[o], self._half[o])
                     if o in self.parts:
-                        part = self._box_gap(c[..., None, :], h[..., None, :], *self.parts[o][:2])
+                        part = self._gap(c[..., None, :], h[..., None, :], *self.parts[o][:2]).min(axis=-1)
                         gap[s : s + BLOCK, cols] = np.maximum(gap[s : s + BLOCK, cols], part)
         return gap
 
@@ -229,12 +231,7 @@ class FclModel:
         for s in range(0, len(n), BLOCK):
             r = slice(s, s + BLOCK)
             a, b = pairs[r, 0], pairs[r, 1]
-            Pa, Pb = P[n[r], a], P[n[r], b]
-            c, h = self._box_in(Pa, Pb, a)
-            g = np.linalg.norm(np.maximum(np.abs(c - self._center[b]) - h - self._half[b], 0.0), axis=-1)
-            c, h = self._box_in(Pb, Pa, b)
-            g2 = np.linalg.norm(np.maximum(np.abs(c - self._center[a]) - h - self._half[a], 0.0), axis=-1)
-            out[r] = np.maximum(g, g2)
+            out[r] = self._pair_gap(P[n[r], a], P[n[r], b], a, b)
         for o, (_, _, cf, hf) in self.parts.items():
             for side in (0, 1):
                 rows = np.flatnonzero(pairs[:, side] == o)
@@ -242,7 +239,7 @@ class FclModel:
                     r = rows[s : s + BLOCK]
                     m = pairs[r, 1 - side]
                     c, h = self._box_in(P[n[r], m], P[n[r], o], m)
-                    out[r] = np.maximum(out[r], self._box_gap(c[:, None], h[:, None], cf, hf))
+                    out[r] = np.maximum(out[r], self._gap(c[:, None], h[:, None], cf, hf).min(axis=-1))
         return out
 
     def collisions(self, P: np.ndarray) -> list[tuple[int, int]]:
