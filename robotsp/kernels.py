@@ -1,6 +1,6 @@
 """The numba kernels (Step 1's tour search, RoboTSP+'s GTSP search) compiled ahead into numba's on-disk cache:
-``make test`` runs ``python -m robotsp.kernels`` before the tests, so that no test process spends the minute of
-compiling them (several processes starting at once would each compile them)."""
+``make test`` runs ``python -m robotsp.kernels`` before the tests, so that no test process spends the minute
+of compiling them (several processes starting at once would each compile them)."""
 
 from __future__ import annotations
 
