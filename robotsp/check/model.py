@@ -197,30 +197,28 @@ class FclModel:
         them overlapping). Two moving bodies: the larger of the gaps between one's box and the other's box
         turned into its frame. A body and an obstacle: the gap between the obstacle's own box, in its frame,
         and the body's world box turned into that frame; an exact mesh obstacle's coarse pieces too."""
-        B = len(self.bodies)
         fixed = np.array([b.frame < 0 for b in self.bodies])
         i, j = pairs[:, 0], pairs[:, 1]
         moving = np.flatnonzero(~fixed[i] & ~fixed[j])
+        # (obstacle, the pairs' columns with it, the bodies paired with it), grouped once for every block
+        groups = [(o, cols, pairs[cols, 1 - side]) for o in np.flatnonzero(fixed) for side in (0, 1)
+                  if len(cols := np.flatnonzero(pairs[:, side] == o))]  # fmt: skip
+        eye = np.broadcast_to(np.eye(4), (1, len(self.bodies), 4, 4))
         gap = np.empty((len(P), len(pairs)))
         for s in range(0, len(P), BLOCK):
             Pb = P[s : s + BLOCK]
-            cw, hw = self._box_in(Pb, np.broadcast_to(np.eye(4), Pb.shape), np.arange(B))  # world boxes
+            cw, hw = self._box_in(Pb, eye, np.arange(len(self.bodies)))  # world boxes
             if len(moving):
                 a, b = i[moving], j[moving]
                 gap[s : s + BLOCK, moving] = self._pair_gap(Pb[:, a], Pb[:, b], a, b)
-            for o in np.flatnonzero(fixed):
-                for side in (0, 1):
-                    cols = np.flatnonzero(pairs[:, side] == o)
-                    if not len(cols):
-                        continue
-                    m = pairs[cols, 1 - side]
-                    T = self.bodies[o].offset
-                    R = T[:3, :3]
-                    c, h = (cw[:, m] - T[:3, 3]) @ R, hw[:, m] @ np.abs(R)
-                    gap[s : s + BLOCK, cols] = self._gap(c, h, self._center[o], self._half[o])
-                    if o in self.parts:
-                        part = self._gap(c[..., None, :], h[..., None, :], *self.parts[o][:2]).min(axis=-1)
-                        gap[s : s + BLOCK, cols] = np.maximum(gap[s : s + BLOCK, cols], part)
+            for o, cols, m in groups:
+                T = self.bodies[o].offset
+                R = T[:3, :3]
+                c, h = (cw[:, m] - T[:3, 3]) @ R, hw[:, m] @ np.abs(R)
+                gap[s : s + BLOCK, cols] = self._gap(c, h, self._center[o], self._half[o])
+                if o in self.parts:
+                    part = self._gap(c[..., None, :], h[..., None, :], *self.parts[o][:2]).min(axis=-1)
+                    gap[s : s + BLOCK, cols] = np.maximum(gap[s : s + BLOCK, cols], part)
         return gap
 
     def _fine_gaps(self, P: np.ndarray, n: np.ndarray, pairs: np.ndarray) -> np.ndarray:
