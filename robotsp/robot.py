@@ -16,7 +16,14 @@ from .collision_pairs import DisabledPair, PairSettings, Reason
 from .end_effectors import Tool
 from .errors import InputError
 from .kinematics import AnalyticIK, joint_grid
-from .robot_model import CONTACT_MARGIN, add_tool_and_obstacles, arm_models, derived_pairs, removed_geometry
+from .robot_model import (
+    CONTACT_MARGIN,
+    add_tool_and_obstacles,
+    arm_models,
+    body_name,
+    derived_pairs,
+    removed_geometry,
+)
 from .robot_registry import (
     PAPER_ACCELERATION,
     PAPER_VELOCITY,
@@ -180,8 +187,9 @@ class Robot:
         return w
 
     def with_obstacles(self, obstacles) -> Robot:
-        """This robot in a scene with the given obstacles (replacing any it had)."""
-        return assemble(
+        """This robot, its limits and contact margin as they are, in a scene with the given obstacles
+        (replacing any it had)."""
+        robot = assemble(
             self.description,
             self.tool,
             tuple(obstacles),
@@ -189,7 +197,9 @@ class Robot:
             self.acceleration,
             self.home,
             self.base,
+            (self.lower, self.upper),
         )
+        return replace(robot, contact_margin=self.contact_margin)
 
     def to_dict(self) -> dict:
         """What a solution file records of the robot, so anyone can check it with their own kinematics."""
@@ -264,16 +274,19 @@ def _with_margin(gdata: pin.GeometryData, margin: float = CONTACT_MARGIN) -> pin
 def colliding_pairs(
     robot: Robot, q, data: pin.Data | None = None, margin: float = CONTACT_MARGIN
 ) -> list[tuple[str, str]]:
-    """Names of the geometry pairs of ``robot`` in collision (closer than ``margin``, m) at q."""
+    """Names of the body pairs of ``robot`` in collision (closer than ``margin``, m) at q, each once (an
+    obstacle's pieces by the obstacle's name)."""
     cm = robot.collision_model
     gdata = _with_margin(cm.createData(), margin)
     data = robot.model.createData() if data is None else data
     pin.computeCollisions(robot.model, data, cm, gdata, np.asarray(q, float), False)
-    return [
-        (cm.geometryObjects[cp.first].name, cm.geometryObjects[cp.second].name)
+    names = [body_name(g.name) for g in cm.geometryObjects]
+    pairs = (
+        (names[cp.first], names[cp.second])
         for k, cp in enumerate(cm.collisionPairs)
         if gdata.collisionResults[k].isCollision()
-    ]
+    )
+    return list(dict.fromkeys(pairs))
 
 
 def load_robot(

@@ -20,6 +20,9 @@ from .urdf import load_urdf
 #: collision group of the tool's shapes (checked against everything but the link it is bolted to)
 TOOL_GROUP = "tool"
 TOOL_PREFIX, OBSTACLE_PREFIX = "tool:", "obstacle:"
+#: between an obstacle's name and the number of one of its pieces (``Shape.coal_geometries``); names are
+#: letters, digits, '_', '-' and '.', so it is no part of one
+PIECE_SEPARATOR = "#"
 #: m: bodies closer than this count as colliding. Contact itself is not trusted: coal's GJK can miss a
 #: sub-millimetre penetration of two hulls, so a configuration at contact could pass one check and fail the
 #: next, 1 mrad away (the VS060's flange sits flush against its forearm's hull over whole wrist ranges).
@@ -83,9 +86,10 @@ def add_tool_and_obstacles(model, cmodel, desc: RobotDescription, tool: Tool, ob
             )
         )
     for ob in obstacles:
-        cmodel.addGeometryObject(
-            pin.GeometryObject(f"{OBSTACLE_PREFIX}{ob.name}", 0, 0, pin.SE3(ob.pose), ob.coal_geometry())
-        )
+        pieces = ob.coal_geometries()
+        for k, geometry in enumerate(pieces):
+            name = f"{OBSTACLE_PREFIX}{ob.name}" + (f"{PIECE_SEPARATOR}{k}" if len(pieces) > 1 else "")
+            cmodel.addGeometryObject(pin.GeometryObject(name, 0, 0, pin.SE3(ob.pose), geometry))
     _add_collision_pairs(model, cmodel, desc, _link_of_joint(model, flange.parentJoint))
     return flange_id, tcp
 
@@ -151,6 +155,12 @@ def _root_link(model: pin.Model) -> str:
     raise InputError(f"robot {model.name}: the URDF has no root link")
 
 
+def body_name(geometry_name: str) -> str:
+    """The body a collision geometry belongs to: an obstacle piece's obstacle (``obstacle:jig#3`` is
+    ``obstacle:jig``), else the geometry's own name."""
+    return geometry_name.split(PIECE_SEPARATOR, 1)[0]
+
+
 def _link_of_joint(model: pin.Model, joint: int) -> str:
     """The link (body frame) a joint moves: the one the flange is fixed to."""
     for f in model.frames:
@@ -164,7 +174,7 @@ def _group(model, g) -> str:
     if g.name.startswith(TOOL_PREFIX):
         return TOOL_GROUP
     if g.name.startswith(OBSTACLE_PREFIX):
-        return g.name
+        return body_name(g.name)
     return model.frames[g.parentFrame].name
 
 

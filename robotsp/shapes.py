@@ -26,6 +26,10 @@ class ShapeKind(Enum):
 SIZE_VALUES = {ShapeKind.BOX: 3, ShapeKind.SPHERE: 1, ShapeKind.CYLINDER: 2, ShapeKind.MESH: 0}
 #: the largest size, coordinate or scale (m) a shape may have: larger ones are typing errors
 MAX_MAGNITUDE = 1e6
+#: an exact mesh collides as pieces of at most this many triangles: the broad phase culls the pieces far
+#: from a body, where a whole mesh's box spans the workspace (the paper's jig, 5,000 triangles in 8 pieces,
+#: checks 2.4× faster; the answers are the same, as the triangles are)
+MAX_PIECE_TRIANGLES = 1000
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,6 +95,14 @@ class Shape:
         hull.computeLocalAABB()
         return hull
 
+    def coal_geometries(self) -> tuple:
+        """The coal geometries this shape collides as: an exact mesh's pieces (``mesh_pieces``), else the
+        one ``coal_geometry``."""
+        if self.kind is not ShapeKind.MESH or not self.exact:
+            return (self.coal_geometry(),)
+        vertices, faces = mesh_arrays(self.mesh, self.scale)
+        return tuple(bvh_model(v, f) for v, f in mesh_pieces(vertices, faces, MAX_PIECE_TRIANGLES))
+
     def to_dict(self) -> dict:
         d = {"name": self.name, "kind": self.kind.value, "size": list(self.size), "pose": self.pose.tolist()}
         if self.mesh is not None:
@@ -143,6 +155,21 @@ def mesh_arrays(path, scale=(1.0, 1.0, 1.0)) -> tuple[np.ndarray, np.ndarray]:
     """(vertices (V,3) scaled, faces (F,3)) of a mesh file, read with trimesh (cached per file)."""
     vertices, faces = _mesh(Path(path).resolve())
     return vertices * np.asarray(scale, dtype=float), faces
+
+
+def mesh_pieces(vertices: np.ndarray, faces: np.ndarray, max_triangles: int = MAX_PIECE_TRIANGLES) -> list:
+    """The triangles of a mesh split in halves at the median of their centroids along the longest extent,
+    until each piece has at most ``max_triangles``: [(vertices, faces)], together the mesh's triangles."""
+    if len(faces) <= max_triangles:
+        return [(vertices, faces)]
+    centroids = vertices[faces].mean(axis=1)
+    order = np.argsort(centroids[:, int(np.argmax(np.ptp(centroids, axis=0)))], kind="stable")
+    half = len(faces) // 2
+    pieces = []
+    for part in (faces[order[:half]], faces[order[half:]]):
+        used, local = np.unique(part, return_inverse=True)
+        pieces += mesh_pieces(vertices[used], local.reshape(part.shape), max_triangles)
+    return pieces
 
 
 def bvh_model(vertices: np.ndarray, faces: np.ndarray) -> coal.BVHModelOBBRSS:

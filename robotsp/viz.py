@@ -26,7 +26,7 @@ from meshcat.animation import Animation, AnimationClip, AnimationTrack
 
 from .errors import InputError, RobotspError
 from .meshcat_offline import offline_visualizer
-from .robot_model import OBSTACLE_PREFIX, TOOL_PREFIX
+from .robot_model import OBSTACLE_PREFIX, TOOL_PREFIX, body_name
 from .transforms import translation
 
 ROBOT_COLOR = 0xFF7F0E  # the arm: a saturated orange found nowhere else in the scene (for screenshot tests)
@@ -297,7 +297,7 @@ class Scene:
         named = {"floor": (FLOOR_COLOR, 1.0), "panel": (PANEL_COLOR, 1.0)}
         for g in obstacle_geometries(self.robot):
             name = g.name[len(OBSTACLE_PREFIX) :]
-            color, opacity = named.get(name, (OBSTACLE_COLOR, 0.6))
+            color, opacity = named.get(body_name(name), (OBSTACLE_COLOR, 0.6))
             self._draw(v["obstacles"][name], g, _phong(color, opacity=opacity))
         for g in self.robot.visual_model.geometryObjects:
             self._draw(v["robot"][self._node(g.parentJoint)][g.name], g, _phong(ROBOT_COLOR, shininess=40))

@@ -113,3 +113,35 @@ def test_the_cell_loads_with_the_paper_s_limits_home_and_scene():
     assert sum(n.startswith("panel.head") for n in names) == 20
     assert r.contact_margin == 0.0 and cell.standoff == 0.01 and cell.clearance == 0.0
     assert not r.within_limits(np.radians([[0, -20, 130, 0, 100, 0]]))[0]
+
+
+def test_the_jig_collides_as_pieces_with_the_whole_mesh_s_answers(monkeypatch):
+    """The exact jig is checked in pieces: together they hold each of its triangles once, and every IK
+    candidate of 40 holes collides with the pieces exactly where it collides with the one whole mesh."""
+    from robotsp import shapes
+    from robotsp.layers import candidates
+
+    cell = load_cell("airbus_vs060")
+    jig = {s.name: s for s in cell.obstacles}["jig.jig_base"]
+    vertices, faces = shapes.mesh_arrays(jig.mesh, jig.scale)
+    pieces = shapes.mesh_pieces(vertices, faces, shapes.MAX_PIECE_TRIANGLES)
+    assert len(pieces) > 1 and all(len(f) <= shapes.MAX_PIECE_TRIANGLES for _, f in pieces)
+    triangles = np.concatenate([v[f] for v, f in pieces]).reshape(-1, 9)
+    whole = vertices[faces].reshape(-1, 9)
+    assert len(triangles) == len(whole)
+    np.testing.assert_array_equal(np.unique(triangles, axis=0), np.unique(whole, axis=0))
+    names = [g.name for g in cell.robot.collision_model.geometryObjects]
+    assert sum(n.startswith("obstacle:jig.jig_base#") for n in names) == len(pieces)
+
+    Q = candidates(cell.targets(load_tasks()).subset(np.arange(0, 245, 6)), cell.robot, np.pi / 2)
+    Q = Q[np.isfinite(Q).all(axis=-1)]
+    Q = Q[cell.robot.within_limits(Q)]
+    in_pieces = cell.robot.worker().in_collision(Q)
+    monkeypatch.setattr(shapes, "MAX_PIECE_TRIANGLES", len(faces))
+    one_mesh = cell.robot.with_obstacles(cell.robot.obstacles)
+    np.testing.assert_array_equal(one_mesh.upper, cell.robot.upper)  # the paper's J5 and J6 limits kept
+    assert one_mesh.contact_margin == cell.robot.contact_margin == 0.0
+    assert sum(g.name.startswith("obstacle:jig") for g in one_mesh.collision_model.geometryObjects) == 1
+    np.testing.assert_array_equal(in_pieces, one_mesh.worker().in_collision(Q))
+    no_jig = cell.robot.with_obstacles([s for s in cell.robot.obstacles if s is not jig])
+    assert (in_pieces & ~no_jig.worker().in_collision(Q)).sum() > 10  # the jig decides these
