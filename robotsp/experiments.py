@@ -514,7 +514,7 @@ def _gtsp_variants(time_limit, efforts, trials, iterations, trials_max: int, eve
 
 
 def robots_benchmark(
-    robots: Sequence[str] = ("denso_vs060", "ur3", "ur5", "ur10", "panda", "kinova"),
+    robots: Sequence[str] = (DEFAULT_ROBOT, "ur3", "ur5", "ur10", "panda", "kinova"),
     divisors: Sequence[int] = DIVISORS,
     *,
     n: int = 245,

@@ -222,7 +222,7 @@ def _layers(tasks, robot, step: float = np.pi / 4, *, skip_unreachable: bool = F
     n = len(Q)
     ok = np.isfinite(Q).all(axis=-1)
     ok[ok] = robot.within_limits(Q[ok])
-    ok[ok] = ~worker.in_collision(Q[ok])
+    ok[ok] = ~worker.in_collision_once_per_pose(Q[ok])
     tgt, ang, br = np.nonzero(ok)  # sorted by target
     counts = np.bincount(tgt, minlength=n)
     empty = np.flatnonzero(counts == 0)

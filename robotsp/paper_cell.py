@@ -23,6 +23,10 @@ _NS = {"c": "http://www.collada.org/2008/03/COLLADASchema"}
 MANIPULATOR = "drill"
 #: the flange frame of DENSO's URDF that the DAE's ``link6`` equals (checked by forward kinematics)
 FLANGE = "J6"
+#: DENSO's URDF of the VS060 (vendored in data/robots/denso_vs060), whose chain the DAE's equals
+DENSO_URDF = data_dir() / "robots" / "denso_vs060" / "vs060.urdf"
+#: the DAE's links and the links of DENSO's URDF they equal (the same frames up to a fixed transform)
+URDF_LINKS = {f"link{k}": name for k, name in enumerate(("base_link", "J1", "J2", "J3", "J4", "J5", "J6"))}
 #: the paper's home, in degrees (the authors' benchmark script: deg2rad([0, −20, 130, 0, 70, 0]))
 HOME_DEG = (0.0, -20.0, 130.0, 0.0, 70.0, 0.0)
 #: the authors' benchmark script: standoff (m) before each hole
@@ -108,6 +112,52 @@ def dae_forward_kinematics(q, link: str = "link6", root: Path | None = None) -> 
         if found is not None:
             return found
     raise InputError(f"no link {link!r} in the DAE's chain")
+
+
+def dae_collision_meshes(root: Path | None = None) -> list[tuple]:
+    """The DAE's link meshes, the ones OpenRAVE checked in the paper's runs: (URDF link, geometry name,
+    vertices (V, 3) and faces (F, 3) as the file gives them, 4×4 pose in that link's frame) for each, the
+    links being those of DENSO's URDF the DAE's ``link0`` … ``link6`` equal (``URDF_LINKS``). Read with
+    trimesh at the DAE's rest pose, brought into the URDF's frames by its forward kinematics at q = 0."""
+    import pinocchio as pin
+    import trimesh
+
+    dae = _files(root)[0]
+    scene = trimesh.load(str(dae), force="scene", process=False)
+    model = pin.buildModelFromUrdf(str(DENSO_URDF))
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, np.zeros(model.nq))
+    out = []
+    for node in scene.graph.nodes_geometry:
+        world, name = scene.graph[node]
+        link = URDF_LINKS.get(name.split("_")[1])  # g1_link4_geom2
+        if link is None:
+            raise InputError(f"{dae}: geometry {name!r} is on no link of the chain")
+        pose = np.linalg.inv(data.oMf[model.getFrameId(link)].homogeneous) @ world
+        mesh = scene.geometry[name]
+        out.append((link, name, np.asarray(mesh.vertices, float), np.asarray(mesh.faces, np.int64), pose))
+    return out
+
+
+def openrave_urdf(meshes) -> str:
+    """DENSO's URDF with each link's collision geometry replaced by the DAE's meshes of that link:
+    ``meshes`` is [(link, mesh file name beside the URDF, 4×4 pose in the link)]."""
+    root = ET.parse(DENSO_URDF).getroot()
+    links = {link.get("name"): link for link in root.findall("link")}
+    for link in links.values():
+        for c in link.findall("collision"):
+            link.remove(c)
+    for name, file, pose in meshes:
+        c = ET.Element("collision")
+        rpy = Rotation.from_matrix(pose[:3, :3]).as_euler("xyz")
+        ET.SubElement(c, "origin", xyz=" ".join(map(repr, map(_num, pose[:3, 3]))),
+                      rpy=" ".join(map(repr, map(_num, rpy))))  # fmt: skip
+        ET.SubElement(ET.SubElement(c, "geometry"), "mesh", filename=file)
+        children = list(links[name])
+        after = [k for k, e in enumerate(children) if e.tag in ("visual", "collision")]
+        links[name].insert(after[-1] + 1 if after else 0, c)
+    ET.indent(root, space="  ")
+    return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
 def tool_shapes(root: Path | None = None) -> list[Shape]:
@@ -206,7 +256,7 @@ def cell_mapping(root: Path | None = None) -> dict:
     return {
         "name": "airbus_vs060",
         "robot": {
-            "name": "denso_vs060",
+            "name": "denso_vs060_openrave",
             "home": [_num(v) for v in np.radians(HOME_DEG)],
             "lower": [_num(v) for v in lower],
             "upper": [_num(v) for v in upper],

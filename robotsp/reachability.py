@@ -71,7 +71,7 @@ def _valid(Q, robot, worker) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     within = solved.copy()
     within[solved] = robot.within_limits(Q[solved])
     free = within.copy()
-    free[within] = ~worker.in_collision(Q[within])
+    free[within] = ~worker.in_collision_once_per_pose(Q[within])
     return solved, within, free
 
 

@@ -152,8 +152,8 @@ def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = Non
     d = (ours - theirs) / theirs
     if quantity == "num_configurations":
         return (
-            f"{ours:.0f} vs {theirs:.0f} ({d:+.1%}): the collision models differ (ours: DENSO's link meshes "
-            "as convex hulls, in coal; the paper's: the DAE's meshes in OpenRAVE's checker)"
+            f"{ours:.0f} vs {theirs:.0f} ({d:+.1%}): the collision checkers differ (ours: coal on the DAE's "
+            "link meshes; the paper's: OpenRAVE's on the same meshes)"
         )
     if quantity == "execution_time":
         return (

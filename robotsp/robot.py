@@ -251,6 +251,19 @@ class RobotWorker:
         )
         return np.asarray(res, dtype=bool)
 
+    def in_collision_once_per_pose(self, Q) -> np.ndarray:
+        """As ``in_collision``, checking once the configurations that differ only by whole turns of revolute
+        joints (the same pose: IK's 2π copies; a third of the paper cell's candidates)."""
+        Q = np.atleast_2d(np.asarray(Q, dtype=float))
+        if len(Q) < 2:
+            return self.in_collision(Q)
+        pose = Q.copy()
+        turning = np.ones(Q.shape[1], dtype=bool)
+        turning[prismatic_joints(self.robot.model)] = False
+        pose[:, turning] = np.mod(Q[:, turning] + np.pi, 2 * np.pi) - np.pi
+        _, first, copy_of = np.unique(np.round(pose, 9), axis=0, return_index=True, return_inverse=True)
+        return self.in_collision(Q[first])[copy_of.reshape(-1)]
+
     def in_collision_until_first(self, Q) -> np.ndarray:
         """As ``in_collision``, but stopping at the first colliding configuration (the rows after it read
         False): the answer to "does any of these collide?" at a fraction of the cost when one does."""

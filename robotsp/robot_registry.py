@@ -6,7 +6,7 @@ ready ``Robot``."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from pathlib import Path
 
@@ -172,6 +172,17 @@ DENSO_VS060 = RobotDescription(
     display_name="Denso VS060",
 )
 
+DENSO_VS060_OPENRAVE = replace(
+    DENSO_VS060,
+    name="denso_vs060_openrave",
+    urdf="robots/denso_vs060_openrave/vs060_openrave.urdf",
+    convex=False,
+    disabled_pairs=(),  # the hulls' J4–J6 contact is no concern of the meshes, which OpenRAVE checked
+    summary="Denso VS060 as the paper checked it: DENSO's URDF with the link meshes of the authors' "
+    "OpenRAVE model, exact (converted by tools/convert_paper_cell.py); the paper's Makita drill",
+    display_name="Denso VS060 (OpenRAVE)",
+)
+
 PANDA = RobotDescription(
     name="panda",
     urdf="example-robot-data/robots/panda_description/urdf/panda.urdf",
@@ -208,14 +219,15 @@ KINOVA = RobotDescription(
     display_name="Kinova Jaco 2",
 )
 
-#: the paper's arm: the default of the notebooks and the command line
-DEFAULT_ROBOT = "denso_vs060"
+#: the paper's arm as the paper checked it (the default cell's): the notebooks' and the command line's default
+DEFAULT_ROBOT = "denso_vs060_openrave"
 
 ROBOTS: Registry[RobotDescription] = Registry("robot", [
     _ur("ur3"),
     _ur("ur5", "ur5_joint_limited_robot.srdf"),
     _ur("ur10"),
     DENSO_VS060,
+    DENSO_VS060_OPENRAVE,
     PANDA,
     KINOVA,
 ])  # fmt: skip

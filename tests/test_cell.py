@@ -118,8 +118,9 @@ def test_default_cell_is_the_shipped_file_and_robot_options_swap_the_arm(tmp_pat
     for a, b in (("none", "file"), ("ur5", "ur5_file")):
         assert runs[a]["order"] == runs[b]["order"] and runs[a]["robot"] == runs[b]["robot"]
         assert np.allclose(runs[a]["configurations"], runs[b]["configurations"], atol=1e-12)
-    assert runs["none"]["robot"] == "denso_vs060" and runs["ur5"]["robot"] == "ur5"
-    assert default_cell().robot.name == "denso_vs060" and default_cell("ur5").robot.tool.name == "side_drill"
+    assert runs["none"]["robot"] == "denso_vs060_openrave" and runs["ur5"]["robot"] == "ur5"
+    assert default_cell().robot.name == "denso_vs060_openrave"
+    assert default_cell("ur5").robot.tool.name == "side_drill"
 
 
 def test_moved_cell_gives_the_same_joint_solution(tmp_path, panel):

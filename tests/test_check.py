@@ -15,6 +15,7 @@ from robotsp.cell import default_cell, load_cell
 from robotsp.check import FclModel, Samples, ViolationKind, check, read_trajectory
 from robotsp.cli import EXIT_BAD_INPUT, EXIT_COMPLETE, EXIT_INCOMPLETE, main
 from robotsp.execution import execute
+from robotsp.robot_model import body_name
 from robotsp.solution import Solution
 
 
@@ -215,14 +216,14 @@ def test_the_checker_checks_every_pair_the_planner_checks(name):
 
     def body(n: str) -> str:
         if n.startswith(("tool:", "obstacle:")):
-            return n
+            return body_name(n)  # an obstacle's pieces are the obstacle
         return cm.geometryObjects[[g.name for g in cm.geometryObjects].index(n)].name.rsplit("_", 1)[0]
 
     planner = {frozenset((body(cm.geometryObjects[p.first].name), body(cm.geometryObjects[p.second].name)))
                for p in cm.collisionPairs}  # fmt: skip
     model = FclModel(c.robot, c.obstacles)
     checked = {frozenset(model.pair_names(k)) for k in range(len(model.pairs))}
-    assert planner <= checked
+    assert planner <= {frozenset(map(body_name, p)) for p in checked}  # a link's elements are the link
     exempt = {frozenset(p) for p in model.exempt}
     assert not exempt & checked and exempt
     if any(s.name == "floor" for s in c.obstacles):  # the base stands on it (the paper's cell has no floor)
@@ -259,7 +260,7 @@ def _corrupt(csv: str, line: int) -> str:
 @pytest.mark.parametrize(
     "change, needle",
     [
-        (lambda d, c: ({**d, "robot": "ur5"}, c), "robot is 'ur5' but cell airbus_vs060 has 'denso_vs060'"),
+        (lambda d, c: ({**d, "robot": "ur5"}, c), "robot is 'ur5' but cell airbus_vs060 has 'denso_vs060_"),
         (lambda d, c: ({**d, "tool_pose": np.eye(4).tolist()}, c), "tool_pose"),
         (lambda d, c: ({**d, "base": (np.eye(4) + np.eye(4, k=3)).tolist()}, c), "base"),
         (lambda d, c: ({**d, "status": "sequenced"}, c), "not complete"),

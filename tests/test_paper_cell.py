@@ -3,13 +3,16 @@ the DAE's chain equals DENSO's URDF, OpenRAVE's conventions (half extents, cylin
 composed from the left) are applied, and the shipped cell file is a fresh conversion."""
 
 import importlib.util
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
+import trimesh
 
 from robotsp import paper_cell
 from robotsp.cell import load_cell
+from robotsp.layers import candidates
 from robotsp.paths import data_dir, project_root
 from robotsp.robot_registry import ROBOTS
 from robotsp.shapes import ShapeKind
@@ -94,12 +97,57 @@ def test_reference_angle_makes_angle_zero_openrave_s():
 
 
 def test_the_shipped_cell_is_a_fresh_conversion():
-    """data/cells/airbus_vs060.yaml is what tools/convert_paper_cell.py writes now."""
+    """data/cells/airbus_vs060.yaml and the robot folder it names are what tools/convert_paper_cell.py
+    writes now, file for file."""
     path = project_root() / "tools" / "convert_paper_cell.py"
     spec = importlib.util.spec_from_file_location("convert", path)
     convert = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(convert)
-    assert (data_dir() / "cells" / "airbus_vs060.yaml").read_text(encoding="utf-8") == convert.render()
+    files = convert.render()
+    assert "cells/airbus_vs060.yaml" in files and sum(n.endswith(".obj") for n in files) == 10
+    for name, text in files.items():
+        assert (data_dir() / name).read_text(encoding="utf-8") == text, name
+    shipped = {p.name for p in (data_dir() / convert.ROBOT_FOLDER).iterdir()} - {"LICENSE", "README.md"}
+    assert shipped == {Path(n).name for n in files if n.startswith(convert.ROBOT_FOLDER)}
+
+
+def test_the_dae_link_meshes_move_with_the_urdf_links_as_with_the_dae_s():
+    """Each DAE mesh, posed in its URDF link, lands where the DAE's own chain puts it at 10 random
+    configurations (the two chains' links differ by a fixed transform): within 1e-9 m."""
+    model, _ = ROBOTS.get("denso_vs060").load()
+    data = model.createData()
+    meshes = paper_cell.dae_collision_meshes()
+    assert sorted({m[0] for m in meshes}) == sorted(paper_cell.URDF_LINKS.values())
+    dae_link = {v: k for k, v in paper_cell.URDF_LINKS.items()}
+    scene = trimesh.load(str(paper_cell.folder() / "robots" / "denso_vs060.dae"), force="scene")
+    # a mesh's pose in the DAE's link frame: where the DAE's scene puts it at rest, by the DAE's own chain
+    in_dae = [
+        np.linalg.inv(paper_cell.dae_forward_kinematics(np.zeros(6), dae_link[link])) @ scene.graph[name][0]
+        for link, name, _, _, _ in meshes
+    ]
+    for q in np.random.default_rng(4).uniform(-np.pi, np.pi, (10, 6)):
+        pin.framesForwardKinematics(model, data, q)
+        for (link, _, vertices, _, pose), M in zip(meshes, in_dae):
+            ours = data.oMf[model.getFrameId(link)].homogeneous @ pose
+            theirs = paper_cell.dae_forward_kinematics(q, dae_link[link]) @ M
+            V = vertices[::50]
+            np.testing.assert_allclose(
+                V @ ours[:3, :3].T + ours[:3, 3], V @ theirs[:3, :3].T + theirs[:3, 3], atol=1e-9
+            )
+
+
+@pytest.mark.parametrize("n, k", [(25, 1), (25, 12), (50, 12), (245, 4)])
+def test_configuration_counts_are_the_paper_s_exactly(n, k):
+    """With the DAE's link meshes the candidates left after the collision filter are the paper's Step 2
+    node counts (less the home, counted twice there), among them the three cells DENSO's hulls missed."""
+    from robotsp import paper
+    from robotsp.layers import compute_layers
+
+    cell = load_cell("airbus_vs060")
+    ref = paper.discretization().set_index(["n", "step_label"])
+    label = paper.step_label(k)
+    tasks = cell.targets(load_tasks()).subset(paper.subset(n))
+    assert compute_layers(tasks, cell.robot, np.pi / k).total + 2 == ref.loc[(n, label), "num_configurations"]
 
 
 def test_the_cell_loads_with_the_paper_s_limits_home_and_scene():
@@ -119,7 +167,6 @@ def test_the_jig_collides_as_pieces_with_the_whole_mesh_s_answers(monkeypatch):
     """The exact jig is checked in pieces: together they hold each of its triangles once, and every IK
     candidate of 40 holes collides with the pieces exactly where it collides with the one whole mesh."""
     from robotsp import shapes
-    from robotsp.layers import candidates
 
     cell = load_cell("airbus_vs060")
     jig = {s.name: s for s in cell.obstacles}["jig.jig_base"]
@@ -145,3 +192,16 @@ def test_the_jig_collides_as_pieces_with_the_whole_mesh_s_answers(monkeypatch):
     np.testing.assert_array_equal(in_pieces, one_mesh.worker().in_collision(Q))
     no_jig = cell.robot.with_obstacles([s for s in cell.robot.obstacles if s is not jig])
     assert (in_pieces & ~no_jig.worker().in_collision(Q)).sum() > 10  # the jig decides these
+
+
+def test_the_candidates_2pi_copies_are_checked_once_with_the_same_answers():
+    """J4's ±270° gives IK candidates a 2π copy; checking each pose once answers as checking all."""
+    cell = load_cell("airbus_vs060")
+    Q = candidates(cell.targets(load_tasks()).subset(np.arange(0, 245, 6)), cell.robot, np.pi / 2)
+    Q = Q[np.isfinite(Q).all(axis=-1)]
+    Q = Q[cell.robot.within_limits(Q)]
+    turned = np.mod(Q + np.pi, 2 * np.pi) - np.pi
+    assert len(np.unique(np.round(turned, 9), axis=0)) < 0.8 * len(Q)  # copies there are
+    worker = cell.robot.worker()
+    np.testing.assert_array_equal(worker.in_collision_once_per_pose(Q), worker.in_collision(Q))
+    np.testing.assert_array_equal(worker.in_collision_once_per_pose(Q[::-1]), worker.in_collision(Q[::-1]))

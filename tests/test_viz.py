@@ -522,7 +522,7 @@ def saved(tmp_path_factory):
     [
         (["--fps", "-1"], "--fps must be > 0"),
         (["--at", "2"], "--at (fraction of the animation) must be <= 1"),
-        (["--robot", "ur5"], "robot is 'denso_vs060' but the cell's robot has 'ur5'"),
+        (["--robot", "ur5"], "robot is 'denso_vs060_openrave' but the cell's robot has 'ur5'"),
         (["--trajectory", "missing.csv"], "missing.csv"),
         (["--robot", "ur7"], "unknown robot 'ur7'"),
     ],
@@ -552,7 +552,7 @@ def test_cli_viz_draws_the_saved_solution_and_its_trajectory(saved, tmp_path):
     html = (tmp_path / "mine.html").read_text()
     d = json.loads(saved[0].read_text())
     assert abs(_duration(_animation(html)) - d["execution_time"]) < 1e-3
-    assert "<title>RoboTSP solution: robotsp, 4 targets, denso_vs060</title>" in html
+    assert "<title>RoboTSP solution: robotsp, 4 targets, denso_vs060_openrave</title>" in html
     assert 'id="robotsp-legend"' in html and "task-space tour" in html and "planned trajectories" in html
     r = _run_viz(str(sol_file), "--html", str(tmp_path / "stand_in.html"))
     assert r.returncode == 0 and "stand-in motion" in (tmp_path / "stand_in.html").read_text()

@@ -1,13 +1,14 @@
 # The paper's cell (Suárez-Ruiz, Lembono, Pham, ICRA 2018), converted from the authors' own OpenRAVE files
 # in data/paper_cell/ (BSD-3, see its LICENSE and SOURCE.md) by tools/convert_paper_cell.py: do not edit by
-# hand. The Denso VS060 with the joint limits of its OpenRAVE model (J5 ±95°, J6 ±185°), the paper's home and
+# hand. The Denso VS060 as the paper checked it (denso_vs060_openrave: DENSO's URDF with the link meshes of
+# the authors' COLLADA model) with that model's joint limits (J5 ±95°, J6 ±185°), the paper's home and
 # joint velocity/acceleration limits; the Makita drill, its couplings and the Ensenso camera on the flange;
 # the pedestal under the robot, the jig (its mesh, exact) and the panel with its fasteners. No floor: the
 # paper's scene has none. Bodies collide only where they touch (contact_margin 0: OpenRAVE's checks counted
 # penetration, not proximity). Metres and radians; world frame = the task file's frame.
 name: airbus_vs060
 robot:
-  name: denso_vs060
+  name: denso_vs060_openrave
   home: [0.0, -0.3490658503988659, 2.2689280275926285, 0.0, 1.2217304763960306, 0.0]
   lower: [-2.9670597283903604, -2.0943951023931953, -2.181661564992912, -4.71238898038469, -1.6580627893946132,
     -3.2288591161895095]
