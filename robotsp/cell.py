@@ -139,8 +139,9 @@ def load_cell(path) -> Cell:
 def default_cell(robot: str | None = None, **urdf_options) -> Cell:
     """The default cell (``data/cells/airbus_vs060.yaml``); with a registered ``robot`` name, or
     ``urdf=FILE, flange=FRAME`` (+ ``srdf``, ``package_dirs``), another arm with its own default tool in
-    the same scene (base, obstacles, standoff, free DoF)."""
-    if robot is None and not urdf_options:
+    the same scene (base, obstacles, standoff, free DoF); the default cell's own robot gives the default cell
+    (its limits and home kept)."""
+    if not urdf_options and (robot is None or robot == _default().robot.name):
         return _default()
     path = cell_path(DEFAULT_CELL)
     spec = _read(path)

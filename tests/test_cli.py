@@ -252,3 +252,21 @@ def test_paper_subset_visits_the_authors_holes(tmp_path):
     assert sorted(json.loads(out.read_text())["order"]) == sorted(paper.subset(25).tolist())
     r = run_cli("solve", "--paper-subset", "30", "--no-plan")
     assert r.returncode == 2 and "one of 25, 50" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_robot_help_lists_every_registered_robot_once_with_the_default_marked(capsys):
+    """`robotsp solve --robot help`: one line per registry entry, name first, the default marked once."""
+    from robotsp.robot_registry import ROBOTS
+
+    assert main(["solve", "--robot", "help"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [ln.split()[0] for ln in lines] == list(ROBOTS)
+    assert [ln.split()[0] for ln in lines if ln.endswith("(default)")] == [DEFAULT_ROBOT]
+
+
+def test_the_default_robot_named_is_the_default_cell():
+    """--robot with the default cell's own robot keeps the cell's narrowed limits and home."""
+    from robotsp.cell import default_cell
+
+    assert default_cell(DEFAULT_ROBOT) is default_cell()
+    np.testing.assert_allclose(np.degrees(default_cell(DEFAULT_ROBOT).robot.upper[4:]), [95, 185])

@@ -154,11 +154,9 @@ def _cell(args):
 def _robot_list() -> str:
     from ..robot_registry import DEFAULT_ROBOT, ROBOTS
 
-    return (
-        "\n".join(
-            f"{n:<12} {ROBOTS.get(n).summary}{' (default)' if n == DEFAULT_ROBOT else ''}" for n in ROBOTS
-        )
-        + "\n"
+    width = max(len(n) for n in ROBOTS)
+    return "".join(
+        f"{n:<{width}}  {ROBOTS.get(n).summary}{' (default)' if n == DEFAULT_ROBOT else ''}\n" for n in ROBOTS
     )
 
 
