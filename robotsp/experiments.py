@@ -194,7 +194,7 @@ def _cell(name: str) -> Cell:
     for module in ("elkai", "ompl.base", "ompl.geometric", "pyscipopt", "pyvrp", "toppra"):
         importlib.import_module(module)
     solve_tsp(np.random.default_rng(0).random((20, 3)))  # loads Step 1's compiled kernels
-    return default_cell(None if name == DEFAULT_ROBOT else name)
+    return default_cell(name)
 
 
 def _robot(name: str) -> Robot:

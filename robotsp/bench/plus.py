@@ -62,7 +62,7 @@ def _step3(sol) -> str:
 def run() -> list[str]:
     base = _baselines()
     panel = airbus_panel()
-    robot = default_cell(None if ROBOT == DEFAULT_ROBOT else ROBOT)  # the paper's cell
+    robot = default_cell(ROBOT)  # the paper's cell
     t0 = time.process_time()
     warm = warm_up()
     first = time.process_time() - t0
