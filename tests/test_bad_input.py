@@ -5,22 +5,17 @@ import json
 import math
 import re
 import string
-import subprocess
-import sys
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from cli_run import run_cli, run_cli_process
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from robotsp.cli import EXIT_BAD_INPUT, EXIT_COMPLETE, EXIT_INCOMPLETE, check_options, main
 from robotsp.errors import InputError
 from robotsp.tasks import COLUMNS, load_tasks
-
-
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
 
 
 def one_line(r, code: int, *needles: str) -> None:
@@ -164,9 +159,9 @@ def test_seed_out_of_range_is_refused(seed):
 
 
 def test_lkh_tour_is_reproducible():
-    """LKH's tour is the same on every run with the same seed."""
-    a = run_cli("tsp", "--first", "60", "--solver", "lkh", "--seed", "3", "--out", "-")
-    b = run_cli("tsp", "--first", "60", "--solver", "lkh", "--seed", "3", "--out", "-")
+    """LKH's tour is the same on every run with the same seed, in two processes."""
+    a = run_cli_process("tsp", "--first", "60", "--solver", "lkh", "--seed", "3", "--out", "-")
+    b = run_cli_process("tsp", "--first", "60", "--solver", "lkh", "--seed", "3", "--out", "-")
     assert a.returncode == 0 and json.loads(a.stdout)["tour"] == json.loads(b.stdout)["tour"]
 
 

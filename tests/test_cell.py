@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 import trimesh
 import yaml
+from cli_run import run_cli, run_cli_process
 from scipy.spatial.transform import Rotation
 
 from robotsp import make_problem, solve, viz
@@ -75,11 +76,7 @@ def solve_and_check(tmp_path, cell_file, tasks_file, *extra) -> tuple[dict, str]
     code = main(["solve", "--cell", str(cell_file), "--tasks", str(tasks_file), "--out", str(out),
                  "--trajectory", str(traj), *extra])  # fmt: skip
     assert code == 0
-    r = subprocess.run(
-        [sys.executable, "-m", "robotsp.cli", "check", str(out), str(traj), "--cell", str(cell_file)],
-        capture_output=True,
-        text=True,
-    )
+    r = run_cli("check", str(out), str(traj), "--cell", str(cell_file))
     assert r.returncode == 0, r.stdout + r.stderr
     return json.loads(out.read_text()), r.stdout
 
@@ -337,8 +334,7 @@ def test_the_standoff_is_the_cells(tmp_path, panel):
     panel.first(5).to_csv(tmp_path / "t.csv")
     d, _ = solve_and_check(tmp_path, cell_file, tmp_path / "t.csv")
     assert d["targets"]["standoff"] == 0.03
-    args = ["check", str(tmp_path / "s.json"), str(tmp_path / "trajectory.csv"), "--cell", DEFAULT_CELL]
-    r = subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
+    r = run_cli("check", str(tmp_path / "s.json"), str(tmp_path / "trajectory.csv"), "--cell", DEFAULT_CELL)
     assert (
         r.returncode == EXIT_BAD_INPUT and len(r.stderr.strip().splitlines()) == 1 and "standoff" in r.stderr
     )
@@ -422,8 +418,7 @@ def test_orientations_need_a_fixed_cell(tmp_path, panel):
     tasks = panel.first(2)
     frames = target_frames(tasks.tool_positions, tasks.directions, np.zeros(1))[:, 0, :3, :3]
     Tasks.from_poses(tasks.positions, frames).to_csv(tmp_path / "posed.csv")
-    r = subprocess.run([sys.executable, "-m", "robotsp.cli", "solve", "--tasks", str(tmp_path / "posed.csv"),
-                        "--no-plan"], capture_output=True, text=True)  # fmt: skip
+    r = run_cli_process("solve", "--tasks", tmp_path / "posed.csv", "--no-plan")
     assert r.returncode == EXIT_BAD_INPUT and len(r.stderr.strip().splitlines()) == 1
     assert "set free_dof: false" in r.stderr and "Traceback" not in r.stderr
     with pytest.raises(InputError, match="quaternion"):
@@ -503,7 +498,7 @@ def _solve_files(tmp_path, cell, tasks) -> tuple[dict, bytes]:
     out, traj = tmp_path / "s.json", tmp_path / "t.csv"
     args = ["solve", "--cell", str(cell), "--tasks", str(tasks), "--skip-unreachable", "--out", str(out),
             "--trajectory", str(traj)]  # fmt: skip
-    r = subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
+    r = run_cli_process(*args)
     assert r.returncode == 0, r.stderr
     d = json.loads(out.read_text())
     d.pop("cpu_time"), d.pop("stage_cpu_time")
@@ -533,8 +528,9 @@ def test_pipe_rack_end_to_end_and_the_same_with_every_core_busy(tmp_path):
     assert d["status"] == "complete" and len(d["order"]) >= 20 and d["skipped"]
     assert sorted(d["order"] + d["skipped"]) == list(range(len(t)))
     assert "rrt_connect" in {s["kind"] for s in d["segments"]}
-    args = ["check", str(tmp_path / "idle" / "s.json"), str(tmp_path / "idle" / "t.csv"), "--cell", str(cell)]
-    r = subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
+    r = run_cli(
+        "check", str(tmp_path / "idle" / "s.json"), str(tmp_path / "idle" / "t.csv"), "--cell", str(cell)
+    )
     assert r.returncode == 0, r.stdout + r.stderr
     assert "verdict: PASS" in r.stdout and f"{len(d['order'])} of {len(d['order'])}" in r.stdout
     clearance = float(re.search(r"worst clearance to obstacles: ([0-9.]+) mm", r.stdout).group(1))

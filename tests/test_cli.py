@@ -1,18 +1,13 @@
 """The command line: JSON output of solve and tsp, subsets, and one clear line for each bad input."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from cli_run import run_cli, run_cli_process
 
 from robotsp.cli import main
 from robotsp.robot_registry import DEFAULT_ROBOT
-
-
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
 
 
 def test_solve_writes_json(tmp_path, panel):
@@ -116,10 +111,11 @@ def test_bad_task_file_one_line(tmp_path, body, message):
 
 def test_unreachable_target_one_line(tmp_path):
     """An unreachable target is named in one line by its 1-based task-file line (blank lines counted, as
-    file errors count them) with its reason; --skip-unreachable solves the rest and names it by line too."""
+    file errors count them) with its reason, by a fresh process; --skip-unreachable solves the rest and
+    names it by line too."""
     f = tmp_path / "t.csv"
     f.write_text("x,y,z,dx,dy,dz\n0.57,0,0.45,1,0,0\n\n0.57,0.05,0.45,1,0,0\n3,0,0.4,1,0,0\n")
-    r = run_cli("solve", "--tasks", str(f), "--no-plan")
+    r = run_cli_process("solve", "--tasks", str(f), "--no-plan")
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert "target 2 (line 5) out of reach" in r.stderr
     out = tmp_path / "s.json"

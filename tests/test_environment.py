@@ -316,14 +316,19 @@ def test_the_stated_run_times_match_the_committed_full_run():
 
 
 def test_make_test_compiles_the_numba_kernels_before_the_tests():
-    """`make test` compiles numba's kernels (python -m robotsp.kernels, beside pyright) before pytest starts
-    its workers; their cache files are then next to the sources of Step 1's tour search and RoboTSP+'s
-    search."""
+    """`make test` compiles numba's kernels (python -m robotsp.kernels gtsp, and tsp, beside pyright) before
+    pytest starts its workers; each family's cache files are then next to its sources (Step 1's tour search,
+    RoboTSP+'s search); an unknown family is one line and exit 1."""
     makefile = (REPO_ROOT / "Makefile").read_text()
     recipe = makefile.split("\ntest: $(STAMP)\n", 1)[1].split("\n\n", 1)[0]
-    assert recipe.index("-m robotsp.kernels") < recipe.index("-m pytest")
-    cmd = [sys.executable, "-m", "robotsp.kernels"]
-    r = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO_ROOT)
-    assert r.returncode == 0 and "numba kernels compiled and cached" in r.stdout, r.stderr
-    for folder in ("robotsp/tsp", "robotsp/gtsp/search"):
+    for family in ("gtsp", "tsp"):
+        assert recipe.index(f"-m robotsp.kernels {family}") < recipe.index("-m pytest")
+    for family, folder in (("tsp", "robotsp/tsp"), ("gtsp", "robotsp/gtsp/search")):
+        r = subprocess.run([sys.executable, "-m", "robotsp.kernels", family], capture_output=True, text=True,
+                           cwd=REPO_ROOT)  # fmt: skip
+        assert r.returncode == 0 and f"numba kernels ({family}) compiled and cached" in r.stdout, r.stderr
         assert list((REPO_ROOT / folder / "__pycache__").glob("*.nbi")), folder
+    r = subprocess.run([sys.executable, "-m", "robotsp.kernels", "cuda"], capture_output=True, text=True)
+    assert r.returncode == 1 and r.stderr.strip().splitlines() == [
+        "robotsp.kernels: unknown kernel family 'cuda'; choose from tsp, gtsp"
+    ]

@@ -2,11 +2,9 @@
 code (2 bad input, 1 incomplete, 130 interrupted), never a segmentation fault, a traceback or an error
 message that formats an unbounded value. Geometry is validated before coal or Pinocchio sees it."""
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
+from cli_run import run_cli
 
 from robotsp import cli, solve
 from robotsp.cli import EXIT_BAD_INPUT, EXIT_INCOMPLETE, EXIT_INTERRUPTED, main
@@ -16,10 +14,6 @@ from robotsp.shapes import mesh_fault
 from robotsp.tasks import Tasks
 from robotsp.urdf import urdf_fault
 from robotsp.validate import number
-
-
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
 
 
 def one_line(code, err, needle, expected):

@@ -4,12 +4,11 @@ are the URDF's joints, the SRDF robotsp pairs writes gives the same checks when 
 an ordinary obstacle, and the planned trajectory passes robotsp check's independent model."""
 
 import json
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from cli_run import run_cli, run_cli_process
 
 from robotsp.bench.published import CELL, published_ur5
 from robotsp.cell import load_cell
@@ -18,10 +17,6 @@ from robotsp.collision_pairs import Reason, read_srdf_pairs
 from robotsp.errors import InputError
 from robotsp.robot_model import OBSTACLE_PREFIX
 from robotsp.urdf import expand_xacro, load_urdf
-
-
-def run_cli(*args):
-    return subprocess.run([sys.executable, "-m", "robotsp.cli", *args], capture_output=True, text=True)
 
 
 @pytest.fixture(scope="module")
@@ -139,7 +134,7 @@ def test_base_plate_is_checked_against_the_moving_links(published):
 
 def test_published_arm_solves_and_passes_check(published, tmp_path):
     out, traj = tmp_path / "s.json", tmp_path / "t.csv"
-    r = run_cli("solve", "--cell", str(published), "--sample", "5", "--seed", "3", "--out", str(out),
+    r = run_cli_process("solve", "--cell", str(published), "--sample", "5", "--seed", "3", "--out", str(out),
                 "--trajectory", str(traj))  # fmt: skip
     assert r.returncode == 0, r.stderr
     assert "in contact at home: base_link–obstacle:base_plate" in r.stderr

@@ -3,11 +3,10 @@ along the track (the registered VS060 as reference), the positions are the track
 velocity limit is in the metric, and the demo cell (four panels side by side) plans and passes check."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from cli_run import run_cli
 
 from robotsp.cell import load_cell
 from robotsp.metrics import pairwise_cost
@@ -71,13 +70,10 @@ def test_track_limits_are_in_the_metric(track):
 def test_track_demo_plans_and_passes_check(tmp_path):
     out, traj = tmp_path / "s.json", tmp_path / "t.csv"
     tasks = data_dir() / "airbus_four_panels.csv"
-    cmd = [sys.executable, "-m", "robotsp.cli"]
-    r = subprocess.run([*cmd, "solve", "--cell", str(TRACK_CELL), "--tasks", str(tasks), "--sample", "8",
-                        "--seed", "1", "--out", str(out), "--trajectory", str(traj)],
-                       capture_output=True, text=True)  # fmt: skip
+    r = run_cli("solve", "--cell", TRACK_CELL, "--tasks", tasks, "--sample", "8", "--seed", "1", "--out", out,
+                "--trajectory", traj)  # fmt: skip
     assert r.returncode == 0, r.stderr
     sol = json.loads(out.read_text())
     assert sol["complete"] and np.ptp(np.array(sol["configurations"])[:, 0]) >= 1.0  # the track moves
-    c = subprocess.run([*cmd, "check", str(out), str(traj), "--cell", str(TRACK_CELL)],
-                       capture_output=True, text=True)  # fmt: skip
+    c = run_cli("check", out, traj, "--cell", TRACK_CELL)
     assert c.returncode == 0 and "verdict: PASS" in c.stdout, c.stdout + c.stderr

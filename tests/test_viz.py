@@ -3,7 +3,6 @@ live server, the arm drawn from its visual model, tool shapes and obstacles draw
 the camera, bad input, ``robotsp viz``, and the page rendered by a real (headless) Chromium."""
 
 import re
-import subprocess
 import sys
 import time
 import urllib.request
@@ -16,6 +15,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import trimesh
+from cli_run import run_cli, run_cli_process
 from matplotlib.colors import rgb_to_hsv
 
 from robotsp import make_problem, solve, viz
@@ -498,14 +498,8 @@ def test_screenshot_without_chromium_says_how_to_install(tmp_path, monkeypatch):
         screenshot(tmp_path / "missing.html", tmp_path / "p.png", chromium=sys.executable)
 
 
-def _run_viz(*args, env=None):
-    return subprocess.run(
-        [sys.executable, "-m", "robotsp.cli", "viz", *args],
-        capture_output=True,
-        text=True,
-        env=env,
-        check=False,
-    )
+def _run_viz(*args):
+    return run_cli("viz", *args)
 
 
 @pytest.fixture(scope="module")
@@ -565,7 +559,7 @@ def test_cli_viz_without_chromium_writes_the_page_then_fails_in_one_line(saved, 
     with one line saying how to install Chromium."""
     env = {"PATH": str(tmp_path), "HOME": str(tmp_path)}
     html, png = tmp_path / "t.html", tmp_path / "t.png"
-    r = _run_viz(str(saved[0]), "--html", str(html), "--png", str(png), env=env)
+    r = run_cli_process("viz", str(saved[0]), "--html", str(html), "--png", str(png), env=env)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert r.stderr.strip().splitlines()[-1].startswith("robotsp: error: no Chromium found")
     assert "make chromium" in r.stderr and html.is_file() and not png.exists()
