@@ -315,14 +315,13 @@ def test_the_stated_run_times_match_the_committed_full_run():
         assert wall <= 1.5 * stated[name] + 30 and stated[name] <= 1.5 * wall + 30, (name, stated[name], wall)
 
 
-def test_make_test_compiles_the_numba_kernels_before_the_tests():
-    """`make test` compiles numba's kernels (python -m robotsp.kernels gtsp, and tsp, beside pyright) before
+def test_make_test_compiles_step_1_s_kernels_before_the_tests():
+    """`make test` compiles Step 1's numba kernels (python -m robotsp.kernels tsp, beside pyright) before
     pytest starts its workers; each family's cache files are then next to its sources (Step 1's tour search,
     RoboTSP+'s search); an unknown family is one line and exit 1."""
     makefile = (REPO_ROOT / "Makefile").read_text()
     recipe = makefile.split("\ntest: $(STAMP)\n", 1)[1].split("\n\n", 1)[0]
-    for family in ("gtsp", "tsp"):
-        assert recipe.index(f"-m robotsp.kernels {family}") < recipe.index("-m pytest")
+    assert recipe.index("-m robotsp.kernels tsp") < recipe.index("-m pytest")
     for family, folder in (("tsp", "robotsp/tsp"), ("gtsp", "robotsp/gtsp/search")):
         r = subprocess.run([sys.executable, "-m", "robotsp.kernels", family], capture_output=True, text=True,
                            cwd=REPO_ROOT)  # fmt: skip
@@ -332,3 +331,30 @@ def test_make_test_compiles_the_numba_kernels_before_the_tests():
     assert r.returncode == 1 and r.stderr.strip().splitlines() == [
         "robotsp.kernels: unknown kernel family 'cuda'; choose from tsp, gtsp"
     ]
+
+
+def test_one_process_at_a_time_compiles_robotsp_plus_s_kernels(monkeypatch):
+    """RoboTSP+'s warm-up (its kernels compiled or loaded from the cache) runs holding the family's lock
+    file, which excludes another process: while this process holds it, a second process cannot take it, and
+    can once it is released."""
+    import robotsp.gtsp.search.driver as driver
+    from robotsp import kernels
+
+    path = kernels.lock_path("gtsp")
+    probe = (
+        "import fcntl, sys\n"
+        f"f = open({str(path)!r}, 'a')\n"
+        "try:\n    fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)\nexcept BlockingIOError:\n    sys.exit(3)\n"
+    )
+    held = []
+
+    def warm():
+        held.append(subprocess.run([sys.executable, "-c", probe]).returncode)
+        return 0.0
+
+    monkeypatch.setitem(driver._WARM, "done", False)
+    monkeypatch.setattr(driver, "_warm_up", warm)
+    assert driver.warm_up() == 0.0
+    assert held == [3]
+    assert subprocess.run([sys.executable, "-c", probe]).returncode == 0
+    assert kernels.lock_path("gtsp") != kernels.lock_path("tsp")
