@@ -64,13 +64,14 @@ lock:
 	  $(if $(UPGRADE),--upgrade) -q -o $(LOCK)
 	$(PY) tools/lock_versions.py $(LOCK) environment.md
 
-# Step 1's numba kernels compiled into their cache beside pyright, lint and format first: nearly every test
-# process runs Step 1 at once. RoboTSP+'s kernels (about a minute to compile) are compiled by the first test
-# process that needs them while the others test on (robotsp.kernels.compiling: one process compiles, the rest
-# wait for the cache). Then the tests on every core (pytest-xdist; worksteal keeps both cores busy to the end).
-# pytest exits 5 when it collects no test: that is a failure of the suite, reported as such
+# numba's kernels compiled into their cache (about a minute when they are not: RoboTSP+'s beside Step 1's and
+# pyright), lint, format and types first: else the test processes starting before they are cached wait for
+# the one compiling them (robotsp.kernels.compiling). Then the tests on every core (pytest-xdist; worksteal
+# keeps both cores busy to the end). pytest exits 5 when it collects no test: that is a failure of the suite,
+# reported as such
 test: $(STAMP)
-	@$(PY) -m robotsp.kernels tsp & k=$$!; $(VENV)/bin/pyright; t=$$?; wait $$k && exit $$t
+	@$(PY) -m robotsp.kernels gtsp & g=$$!; $(PY) -m robotsp.kernels tsp & k=$$!; $(VENV)/bin/pyright; t=$$?; \
+	  wait $$k || t=1; wait $$g || t=1; exit $$t
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
 	$(PY) -m pytest -q -n auto --dist worksteal; rc=$$?; \

@@ -315,13 +315,14 @@ def test_the_stated_run_times_match_the_committed_full_run():
         assert wall <= 1.5 * stated[name] + 30 and stated[name] <= 1.5 * wall + 30, (name, stated[name], wall)
 
 
-def test_make_test_compiles_step_1_s_kernels_before_the_tests():
-    """`make test` compiles Step 1's numba kernels (python -m robotsp.kernels tsp, beside pyright) before
+def test_make_test_compiles_the_numba_kernels_before_the_tests():
+    """`make test` compiles numba's kernels (python -m robotsp.kernels gtsp, and tsp, beside pyright) before
     pytest starts its workers; each family's cache files are then next to its sources (Step 1's tour search,
     RoboTSP+'s search); an unknown family is one line and exit 1."""
     makefile = (REPO_ROOT / "Makefile").read_text()
     recipe = makefile.split("\ntest: $(STAMP)\n", 1)[1].split("\n\n", 1)[0]
-    assert recipe.index("-m robotsp.kernels tsp") < recipe.index("-m pytest")
+    for family in ("gtsp", "tsp"):
+        assert recipe.index(f"-m robotsp.kernels {family}") < recipe.index("-m pytest")
     for family, folder in (("tsp", "robotsp/tsp"), ("gtsp", "robotsp/gtsp/search")):
         r = subprocess.run([sys.executable, "-m", "robotsp.kernels", family], capture_output=True, text=True,
                            cwd=REPO_ROOT)  # fmt: skip
