@@ -66,7 +66,7 @@ lock:
 
 # numba's kernels compiled into their cache (about a minute when they are not: RoboTSP+'s beside Step 1's and
 # pyright), lint, format and types first: else the test processes starting before they are cached wait for
-# the one compiling them (robotsp.kernels.compiling). Then the tests on every core (pytest-xdist; worksteal
+# the one compiling them (robotsp.kernel_lock). Then the tests on every core (pytest-xdist; worksteal
 # keeps both cores busy to the end). pytest exits 5 when it collects no test: that is a failure of the suite,
 # reported as such
 test: $(STAMP)

@@ -1,45 +1,12 @@
-"""The numba kernels (Step 1's tour search, RoboTSP+'s GTSP search): compiled ahead into numba's on-disk cache
-(``python -m robotsp.kernels [tsp|gtsp]``); RoboTSP+'s, the minute-long ones, by one process at a time
-(``compiling``, held by its warm-up), so that processes starting at once (test workers, joblib or dask
-workers, notebooks) compile them once and the others load them from the cache."""
+"""The numba kernels (Step 1's tour search, RoboTSP+'s GTSP search) compiled ahead into numba's on-disk cache:
+``python -m robotsp.kernels [tsp|gtsp]``; ``make test`` runs both side by side before the tests."""
 
 from __future__ import annotations
 
-import hashlib
 import sys
-import tempfile
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
-from pathlib import Path
 
 import numpy as np
-
-try:
-    import fcntl
-except ImportError:  # not POSIX: no lock, each process compiles what its cache lacks
-    fcntl = None
-
-
-def lock_path(family: str) -> Path:
-    """The lock file of a kernel family of this copy of robotsp (its sources' folder names it)."""
-    tag = hashlib.sha1(str(Path(__file__).resolve().parent).encode()).hexdigest()[:12]
-    return Path(tempfile.gettempdir()) / f"robotsp-kernels-{family}-{tag}.lock"
-
-
-@contextmanager
-def compiling(family: str) -> Iterator[None]:
-    """Hold the family's lock, across processes, while this one compiles its kernels or loads them from the
-    cache; a process that waited finds them cached by the one that held it."""
-    if fcntl is None:
-        yield
-        return
-    with open(lock_path(family), "a") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(lock, fcntl.LOCK_UN)
 
 
 def _tsp() -> None:

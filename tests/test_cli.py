@@ -266,3 +266,34 @@ def test_the_default_robot_named_is_the_default_cell():
 
     assert default_cell(DEFAULT_ROBOT) is default_cell()
     np.testing.assert_allclose(np.degrees(default_cell(DEFAULT_ROBOT).robot.upper[4:]), [95, 185])
+
+
+def test_a_command_imports_only_what_its_options_need():
+    """`robotsp --help` imports neither numba nor Pinocchio, and a subcommand other than solve does not
+    import the methods or RoboTSP+'s kernels (solve's options list them), in a fresh interpreter; the help
+    still lists every subcommand and each subcommand's help its options."""
+    import subprocess
+    import sys
+
+    probe = (
+        "import sys, contextlib, io\n"
+        "from robotsp.cli import main\n"
+        "out = io.StringIO()\n"
+        "with contextlib.redirect_stdout(out), contextlib.suppress(SystemExit):\n"
+        "    main(sys.argv[1:])\n"
+        "heavy = ('numba', 'pinocchio', 'robotsp.methods', 'robotsp.gtsp.search')\n"
+        "print(sorted(m for m in heavy if m in sys.modules), out.getvalue().count('--'))\n"
+    )
+
+    def imported(*args):
+        r = subprocess.run([sys.executable, "-c", probe, *args], capture_output=True, text=True, check=True)
+        mods, _, options = r.stdout.strip().rpartition(" ")
+        return mods, int(options)
+
+    assert imported("--help")[0] == "[]"
+    mods, options = imported("check", "--help")
+    assert "robotsp.methods" not in mods and "numba" not in mods and options >= 5
+    mods, options = imported("solve", "--help")
+    assert "robotsp.methods" in mods and options >= 20
+    top = run_cli("--help").stdout
+    assert all(f"    {name}" in top for name in ("solve", "tsp", "viz", "check", "pairs"))

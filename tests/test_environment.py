@@ -339,9 +339,9 @@ def test_one_process_at_a_time_compiles_robotsp_plus_s_kernels(monkeypatch):
     file, which excludes another process: while this process holds it, a second process cannot take it, and
     can once it is released."""
     import robotsp.gtsp.search.driver as driver
-    from robotsp import kernels
+    from robotsp import kernel_lock
 
-    path = kernels.lock_path("gtsp")
+    path = kernel_lock.lock_path("gtsp")
     probe = (
         "import fcntl, sys\n"
         f"f = open({str(path)!r}, 'a')\n"
@@ -358,4 +358,4 @@ def test_one_process_at_a_time_compiles_robotsp_plus_s_kernels(monkeypatch):
     assert driver.warm_up() == 0.0
     assert held == [3]
     assert subprocess.run([sys.executable, "-c", probe]).returncode == 0
-    assert kernels.lock_path("gtsp") != kernels.lock_path("tsp")
+    assert kernel_lock.lock_path("gtsp") != kernel_lock.lock_path("tsp")

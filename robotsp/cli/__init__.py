@@ -40,21 +40,28 @@ from .solve import STEP3_STAGES, _method_options, solve_summary
 SUBCOMMANDS = (solve, tsp, viz, check, pairs)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The ``robotsp`` parser: a subcommand per module of ``SUBCOMMANDS``, its help the module's docstring
-    (the first line, then the description)."""
+    (the first line, then the description). With ``only``, just that subcommand gets its options (what
+    each subcommand's options import is then imported for the command run alone; ``""``: none)."""
     p = _Parser(
         prog="robotsp", description="RoboTSP: robotic task sequencing (order + configurations + motion)."
     )
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for module in SUBCOMMANDS:
+        name = module.__name__.rpartition(".")[2]
         help_line, _, description = (module.__doc__ or "").strip().partition("\n\n")
-        c = sub.add_parser(
-            module.__name__.rpartition(".")[2], help=help_line, description=description or None
-        )
-        module.add_arguments(c)
+        c = sub.add_parser(name, help=help_line, description=description or None)
+        if only is None or only == name:
+            module.add_arguments(c)
         c.set_defaults(func=module.run)
     return p
+
+
+def _command(argv) -> str:
+    """The subcommand ``argv`` names (its first word; the top level takes no option but --help), or ""."""
+    words = sys.argv[1:] if argv is None else list(argv)
+    return str(words[0]) if words and not str(words[0]).startswith("-") else ""
 
 
 def main(argv=None) -> int:
@@ -79,7 +86,7 @@ def main(argv=None) -> int:
 
 
 def _run(argv) -> int:
-    parser = build_parser()
+    parser = build_parser(_command(argv))
     args = parser.parse_args(argv)
     if getattr(args, "robot", None) == "help":
         sys.stdout.write(_robot_list())

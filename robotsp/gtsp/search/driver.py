@@ -12,7 +12,7 @@ import numpy as np
 
 from ... import validate
 from ...errors import InputError, SolverError
-from ...kernels import compiling
+from ...kernel_lock import compiling
 from ...sequence import check_layers, shortest_layered_path
 from .local_search import cluster_opt, descend, local_search, mode_kick, new_dp, rand, rounds, settle
 from .moves import ALL_MOVES, GAIN, Move, new_work
@@ -280,7 +280,7 @@ _WARM = {"done": False}
 
 def warm_up() -> float:
     """Compile the search kernel (or load it from numba's on-disk cache) by a tiny search, one process at a
-    time (``robotsp.kernels.compiling``); the CPU seconds that took (0 once warm). ``improve`` calls it
+    time (``robotsp.kernel_lock.compiling``); the CPU seconds that took (0 once warm). ``improve`` calls it
     before starting its clock."""
     if _WARM["done"]:
         return 0.0
