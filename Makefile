@@ -45,10 +45,13 @@ $(STAMP): pyproject.toml $(LOCK)
 	@touch $@
 
 # notebooks stay output-free in git: the nbstripout clean filter of .gitattributes, set up in this checkout only
-# (skipped outside a git checkout); a work tree without .venv/bin/nbstripout passes notebooks through as they are
+# (skipped outside a git checkout); a work tree without .venv/bin/nbstripout passes notebooks through as they are.
+# The index is refreshed first: in a fresh clone every entry is "racily clean" until then, and the first git
+# status would run the filter on every notebook (about 40 s here; once per process that cannot take the lock)
 .PHONY: git-filters
 git-filters:
 	@if [ "$$(git rev-parse --show-toplevel 2>/dev/null)" = "$(CURDIR)" ]; then \
+	  git update-index -q --refresh >/dev/null || true; \
 	  git config filter.nbstripout.clean \
 	    'f=$(VENV)/bin/nbstripout; if [ -x "$$f" ]; then exec "$$f" --keep-id; else exec cat; fi' && \
 	  git config filter.nbstripout.smudge cat; \

@@ -232,6 +232,31 @@ def test_git_filter_setup_is_idempotent_and_harmless_outside_git(tmp_path):
 
 
 @needs_make
+def test_git_filter_setup_leaves_no_notebook_for_git_status_to_filter_again(tmp_path):
+    """In a checkout whose index is as old as its notebooks (a fresh clone: every entry "racily clean"),
+    `make git-filters` refreshes the index, so that git status afterwards runs the notebook filter on no
+    notebook (each run costs seconds of nbstripout) and the tree reads clean."""
+    import os
+
+    for f in ("Makefile", "notebooks/notebooks.mk", ".gitattributes", "notebooks/00_demo.ipynb"):
+        (tmp_path / f).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(REPO_ROOT / f, tmp_path / f)
+    git = ["git", "-C", str(tmp_path), "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run(["git", "init", "-q", str(tmp_path)], check=True)
+    subprocess.run([*git, "add", "-A"], check=True)
+    subprocess.run([*git, "commit", "-qm", "x"], check=True)
+    past = os.stat(tmp_path / ".git" / "index").st_mtime - 5
+    for f in (".git/index", "notebooks/00_demo.ipynb"):
+        os.utime(tmp_path / f, (past, past))
+    subprocess.run(["make", "--no-print-directory", "-s", "git-filters"], cwd=tmp_path, check=True)
+    log = tmp_path / "filtered.log"
+    subprocess.run([*git, "config", "filter.nbstripout.clean", f"sh -c 'echo %f >> {log}; cat'"], check=True)
+    status = subprocess.run([*git, "status", "--porcelain", "--untracked-files=no"], capture_output=True,
+                            text=True, check=True)  # fmt: skip
+    assert status.stdout == "" and not log.exists(), log.read_text() if log.exists() else status.stdout
+
+
+@needs_make
 def test_make_lab_serves_the_notebooks_with_the_project_kernel():
     """`make lab` starts JupyterLab on notebooks/ whose python3 kernel is the repository's .venv Python; the
     server is stopped again (its whole process group). Outside the installed .venv only the command is
