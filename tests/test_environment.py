@@ -370,7 +370,8 @@ def test_one_process_at_a_time_compiles_robotsp_plus_s_kernels(monkeypatch):
     probe = (
         "import fcntl, sys\n"
         f"f = open({str(path)!r}, 'a')\n"
-        "try:\n    fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)\nexcept BlockingIOError:\n    sys.exit(3)\n"
+        "wait = fcntl.LOCK_EX if sys.argv[1:] == ['wait'] else fcntl.LOCK_EX | fcntl.LOCK_NB\n"
+        "try:\n    fcntl.flock(f, wait)\nexcept BlockingIOError:\n    sys.exit(3)\n"
     )
     held = []
 
@@ -382,5 +383,6 @@ def test_one_process_at_a_time_compiles_robotsp_plus_s_kernels(monkeypatch):
     monkeypatch.setattr(driver, "_warm_up", warm)
     assert driver.warm_up() == 0.0
     assert held == [3]
-    assert subprocess.run([sys.executable, "-c", probe]).returncode == 0
+    # released: a waiting taker gets it (another test process may hold it a moment for its own warm-up)
+    assert subprocess.run([sys.executable, "-c", probe, "wait"], timeout=600).returncode == 0
     assert kernel_lock.lock_path("gtsp") != kernel_lock.lock_path("tsp")
