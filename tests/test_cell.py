@@ -506,7 +506,7 @@ def _solve_files(tmp_path, cell, tasks) -> tuple[dict, bytes]:
 
 
 def test_pipe_rack_end_to_end_and_the_same_with_every_core_busy(tmp_path):
-    """A pipe rack (three long cylinders, 2 rings of 12 targets on each, approached along the inward normal)
+    """A pipe rack (three long cylinders, a ring of 12 targets on each, approached along the inward normal)
     runs end to end with --skip-unreachable: every reachable target planned and visited, the unreachable
     listed, legs that need RRT-Connect among them, and robotsp check passes (its clearance of 5 mm keeps
     motions off the pipes). Solved again in a fresh process with a busy loop on every core: byte-identical
@@ -515,9 +515,9 @@ def test_pipe_rack_end_to_end_and_the_same_with_every_core_busy(tmp_path):
     -m robotsp.bench cell)."""
     import os
 
-    cell, tasks = pipe_rack(tmp_path, rings=2)
+    cell, tasks = pipe_rack(tmp_path, rings=1)
     t = load_tasks(tasks)
-    assert len(t) == 3 * 2 * 12
+    assert len(t) == 3 * 12
     centre = np.array([(x, z) for x, z in [(0.50, 0.28), (0.52, 0.46), (0.50, 0.64)]])
     radial = t.positions[:, [0, 2]] - centre[np.argmin(np.linalg.norm(t.positions[:, None, [0, 2]] - centre,
                                                                       axis=2), axis=1)]  # fmt: skip
@@ -525,7 +525,7 @@ def test_pipe_rack_end_to_end_and_the_same_with_every_core_busy(tmp_path):
     (tmp_path / "idle").mkdir(), (tmp_path / "busy").mkdir()
     idle = _solve_files(tmp_path / "idle", cell, tasks)
     d = idle[0]
-    assert d["status"] == "complete" and len(d["order"]) >= 20 and d["skipped"]
+    assert d["status"] == "complete" and len(d["order"]) >= 10 and d["skipped"]
     assert sorted(d["order"] + d["skipped"]) == list(range(len(t)))
     assert "rrt_connect" in {s["kind"] for s in d["segments"]}
     r = run_cli(

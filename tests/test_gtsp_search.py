@@ -1,6 +1,7 @@
 """Tests for robotsp.gtsp.search (RoboTSP+): the GTSP local search, checked against Held-Karp, Step 2's
 dynamic programme and costs recomputed from scratch, on synthetic layers and on the UR5 at the panel."""
 
+from dataclasses import replace
 from itertools import pairwise
 
 import numpy as np
@@ -230,6 +231,28 @@ def test_robotsp_plus_respects_its_cpu_budget(problem50):
     """robotsp_plus's recorded CPU (Steps 1-2 and the search; IK excluded) stays within its limit +10 %."""
     p = solve(None, problem=problem50, method="robotsp_plus", time_limit=0.5, seed=1)
     assert sum(v for k, v in p.stage_cpu.items() if k != "ik") <= 0.55
+
+
+def test_robotsp_plus_time_objective_searches_the_straight_line_durations(problem50):
+    """objective="time" runs the search of the same problem with the linear metric (the same order and
+    configurations) and still reports the problem's own metric along that path; its straight-line duration
+    is below the metric objective's. An unknown objective is an InputError naming the choices."""
+    kw = dict(method="robotsp_plus", time_limit=None, rounds=30)
+    linear = replace(problem50, metric="linear")
+    t = solve(None, problem=problem50, objective="time", **kw)
+    same = solve(None, problem=linear, **kw)
+    assert np.array_equal(t.order, same.order) and np.array_equal(t.configurations, same.configurations)
+    assert t.metric == problem50.metric and t.info["objective"] == "time"
+
+    def along(problem, sol):
+        return sum(problem.cost(a[None], b[None])[0, 0] for a, b in pairwise(sol.path))
+
+    assert t.cspace_cost == pytest.approx(along(problem50, t))
+    m = solve(None, problem=problem50, **kw)
+    assert m.info["objective"] == "metric"
+    assert same.cspace_cost < along(linear, m)
+    with pytest.raises(InputError, match="objective 'fast'; choose one of: metric, time"):
+        solve(None, problem=problem50, objective="fast", **kw)
 
 
 def test_bad_input_raises():

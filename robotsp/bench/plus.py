@@ -70,7 +70,7 @@ def run() -> list[str]:
     header = (
         f"{'n':>4} {'robotsp':>8} {'plus':>8} {'vs rtsp':>8} {'best GTSP':>20} {'plus/GTSP':>9} "
         f"{'exact':>7} {'cpu rtsp':>8} {'cpu plus':>8} {'exec rtsp':>9} {'exec plus':>9} "
-        f"{'exec diff':>9}"
+        f"{'exec diff':>9} {'exec time':>9} {'time diff':>9} {'cpu 1-3':>7} {'time 1-3':>8}"
     )
     title = (
         f"{ROBOT}, pi/4, max_joint_diff, random subsets (seed 0); robotsp_plus {ROUNDS} rounds; "
@@ -82,8 +82,9 @@ def run() -> list[str]:
     )
     legend = (
         "cost = C-space cost; cpu = the method's CPU s without IK; "
-        "exec = task execution time after Step 3 (s); step 3 = legs repaired, rounds, exec before -> after "
-        "planner-aware sequencing"
+        "exec = task execution time after Step 3 (s); exec time = robotsp_plus with objective='time' (its "
+        "search on the straight-line durations); cpu 1-3 = CPU s of Steps 1-3 with IK (plus, plus time); "
+        "step 3 = legs repaired, rounds, exec before -> after planner-aware sequencing"
     )
     lines = [title, compiled, legend, header]
     curve = None
@@ -91,19 +92,22 @@ def run() -> list[str]:
         problem = make_problem(subset(panel, n, seed=0), robot)
         r = solve(None, problem=problem)
         p = solve(None, problem=problem, method="robotsp_plus", seed=0, rounds=ROUNDS)
+        q = solve(None, problem=problem, method="robotsp_plus", seed=0, rounds=ROUNDS, objective="time")
         cpu_r, cpu_p = _method_cpu(r), _method_cpu(p)
-        r, p = plan_motion(r, problem, seed=0), plan_motion(p, problem, seed=0)
+        r, p, q = (plan_motion(x, problem, seed=0) for x in (r, p, q))
         name, gcost, exact = base.get(n, ("-", float("nan"), None))
-        diff = (
+        diff, tdiff = (
             ""
-            if r.execution_time is None or p.execution_time is None
-            else f"{100 * (p.execution_time / r.execution_time - 1):+8.1f}%"
+            if r.execution_time is None or x.execution_time is None
+            else f"{100 * (x.execution_time / r.execution_time - 1):+8.1f}%"
+            for x in (p, q)
         )
         lines.append(
             f"{n:>4} {r.cspace_cost:8.3f} {p.cspace_cost:8.3f} "
             f"{100 * (p.cspace_cost / r.cspace_cost - 1):+7.1f}% {name:>11} {gcost:8.3f} "
             f"{p.cspace_cost / gcost:9.3f} {'-' if exact is None else f'{exact:.3f}':>7} "
-            f"{cpu_r:8.3f} {cpu_p:8.3f} {_exec(r):>9} {_exec(p):>9} {diff:>9}  "
+            f"{cpu_r:8.3f} {cpu_p:8.3f} {_exec(r):>9} {_exec(p):>9} {diff:>9} {_exec(q):>9} {tdiff:>9} "
+            f"{p.cpu_time:7.2f} {q.cpu_time:8.2f}  "
             f"step 3: {_step3(r)} | {_step3(p)}"
         )
         curve = p.info["anytime"]

@@ -4,9 +4,12 @@ quality at RoboTSP speed."""
 from __future__ import annotations
 
 import time
+from dataclasses import replace
+from enum import Enum
 
 import numpy as np
 
+from ..errors import InputError
 from ..gtsp.search import improve
 from ..problem import Problem
 from ..solution import Solution
@@ -16,11 +19,29 @@ from ..tsp import TSP_SOLVERS, solve_tsp
 DEFAULT_TIME_LIMIT = 2.0
 
 
+class Objective(Enum):
+    """What the search minimises."""
+
+    METRIC = "metric"  # the problem's configuration-space metric, the cost every method reports
+    TIME = "time"  # the legs' straight-line durations (the linear metric): the execution time Step 3 gives
+
+
+def objective_of(value) -> Objective:
+    """``value`` as an Objective; one line naming the choices if it is none."""
+    try:
+        return Objective(value.value if isinstance(value, Objective) else value)
+    except ValueError:
+        choices = ", ".join(o.value for o in Objective)
+        raise InputError(f"unknown robotsp_plus objective {value!r}; choose one of: {choices}") from None
+
+
 class RoboTSPPlus:
     """RoboTSP's order and configurations, improved by 2-opt, Or-opt and swap moves with the touched
     targets' configurations re-chosen, alternating with Step 2's exact configuration choice, and kicked
     while the CPU budget (``time_limit`` s, Steps 1–2 included) or ``rounds`` last. ``rounds`` alone is a
-    work budget: the same answer on any machine; neither given: DEFAULT_TIME_LIMIT s."""
+    work budget: the same answer on any machine; neither given: DEFAULT_TIME_LIMIT s. ``objective="time"``
+    searches on the legs' straight-line durations instead of the problem's metric (the reported C-space cost
+    stays the problem's)."""
 
     name = "robotsp_plus"
     display_name = "RoboTSP+"
@@ -33,8 +54,11 @@ class RoboTSPPlus:
         time_limit: float | None = None,
         rounds: int | None = None,
         tsp: str = "two_opt",
+        objective: str = Objective.METRIC.value,
     ) -> Solution:
         TSP_SOLVERS.get(tsp)
+        goal = objective_of(objective)
+        searched = problem if goal is Objective.METRIC else replace(problem, metric="linear")
         if time_limit is None and rounds is None:
             time_limit = DEFAULT_TIME_LIMIT
         t0 = time.process_time()
@@ -47,7 +71,7 @@ class RoboTSPPlus:
         res = improve(
             problem.layers.as_list(),
             problem.home,
-            problem.cost,
+            searched.cost,
             rows,
             points=problem.task_points()[1:],
             time_limit=limit,
@@ -61,5 +85,5 @@ class RoboTSPPlus:
             res.order,
             res.choice,
             cpu,
-            info={"tsp_solver": tsp, "start_cost": res.start_cost, **res.info},
+            info={"tsp_solver": tsp, "objective": goal.value, "start_cost": res.start_cost, **res.info},
         )
