@@ -25,6 +25,13 @@ def cell():
 
 
 @pytest.fixture(scope="module")
+def model(cell):
+    """The default cell's collision model, built once for the checks below (check builds it when not given,
+    as the command-line tests do)."""
+    return FclModel(cell.robot, cell.obstacles)
+
+
+@pytest.fixture(scope="module")
 def good(cell, panel):
     """A complete solution of five panel holes in the default cell and its trajectory file."""
     tasks = cell.targets(panel.sample(5, seed=1))
@@ -48,11 +55,11 @@ def kinds(report) -> set:
     return {v.kind for v in report.violations}
 
 
-def test_a_good_trajectory_passes(good, cell):
+def test_a_good_trajectory_passes(good, cell, model):
     """The planner's trajectory, as written to its file, passes: no collision, limits kept, every target
     reached in order, the stated time is the trajectory's."""
     s = samples_of(good)
-    rep = check(good.to_dict(), s, cell)
+    rep = check(good.to_dict(), s, cell, model=model)
     assert rep.passed, rep.text()
     assert rep.targets_reached == rep.targets == 5
     assert rep.duration == pytest.approx(good.execution_time, abs=1e-6)
@@ -60,18 +67,18 @@ def test_a_good_trajectory_passes(good, cell):
     assert s.t_resolution == 5e-7 and (s.q_resolution == 5e-7).all()
 
 
-def test_unrounded_samples_pass_with_no_allowance(good, cell):
+def test_unrounded_samples_pass_with_no_allowance(good, cell, model):
     """The trajectory sampled without rounding passes with zero allowance, and no finite difference
     exceeds a limit by more than float round-off: a mean velocity never exceeds the largest velocity over
     its interval, nor a second divided difference the largest acceleration."""
     t, q, seg = good.sample(0.005)
-    rep = check(good.to_dict(), Samples(t, q, seg), cell)
+    rep = check(good.to_dict(), Samples(t, q, seg), cell, model=model)
     assert rep.passed
     assert rep.velocity.ratio <= 1 + 1e-9 and rep.acceleration.ratio <= 1 + 1e-9
     assert rep.velocity.ratio > 0.999  # the time-optimal legs reach the limit
 
 
-def test_a_sample_moved_into_an_obstacle_is_a_collision(good, cell):
+def test_a_sample_moved_into_an_obstacle_is_a_collision(good, cell, model):
     """One sample replaced by a configuration whose drill bit is 1 cm inside the panel is a collision with
     the panel at that sample's time."""
     s = samples_of(good)
@@ -85,7 +92,7 @@ def test_a_sample_moved_into_an_obstacle_is_a_collision(good, cell):
     inside = Q[np.argmin(np.abs(Q - s.q[end]).max(axis=1))]
     q = s.q.copy()
     q[end - 1] = inside
-    rep = check(good.to_dict(), replace(s, q=q), cell)
+    rep = check(good.to_dict(), replace(s, q=q), cell, model=model)
     hits = [v for v in rep.violations if v.kind is ViolationKind.COLLISION]
     assert hits and "obstacle:panel" in hits[0].message and hits[0].time == pytest.approx(s.t[end - 1])
     assert rep.clearance == 0
@@ -97,7 +104,7 @@ def _fastest_leg(sol, cell) -> int:
     return int(np.argmax(ratio))
 
 
-def test_a_leg_sped_up_is_rejected(good, cell):
+def test_a_leg_sped_up_is_rejected(good, cell, model):
     """One leg run twice as fast (its times halved) exceeds the velocity and acceleration limits and no
     longer lasts the stated time; the whole motion run 1 % faster already exceeds the velocity limit (the
     allowance for rounding is far below 1 %)."""
@@ -109,43 +116,43 @@ def test_a_leg_sped_up_is_rejected(good, cell):
     t[leg] = start + (t[leg] - start) / 2
     later = s.segment > k
     t[later] -= good.legs[k].trajectory.duration / 2
-    rep = check(good.to_dict(), replace(s, t=t), cell)
+    rep = check(good.to_dict(), replace(s, t=t), cell, model=model)
     assert {ViolationKind.VELOCITY_LIMIT, ViolationKind.ACCELERATION_LIMIT, ViolationKind.TIMING} <= kinds(
         rep
     )
-    rep = check(good.to_dict(), replace(s, t=s.t / 1.01), cell)
+    rep = check(good.to_dict(), replace(s, t=s.t / 1.01), cell, model=model)
     assert ViolationKind.VELOCITY_LIMIT in kinds(rep)
 
 
-def test_a_skipped_target_is_rejected(good, cell):
+def test_a_skipped_target_is_rejected(good, cell, model):
     """A trajectory that leaves out the third target (planned straight from the second to the fourth) fails
     against the solution that lists it: that target is not reached."""
     keep = np.array([0, 1, 3, 4])
     short = Solution("test", good.order[keep], good.configurations[keep], good.home, 0.0, 1, {}, good.metric)
     short = execute(short, cell.robot, seed=0)
-    rep = check(good.to_dict(), samples_of(short), cell)
+    rep = check(good.to_dict(), samples_of(short), cell, model=model)
     assert ViolationKind.TARGET in kinds(rep) and rep.targets_reached < 5
     assert any(f"target {good.order[2]} " in v.message for v in rep.violations)
 
 
-def test_a_wrong_stated_time_is_rejected(good, cell):
+def test_a_wrong_stated_time_is_rejected(good, cell, model):
     """A stated execution time half a second off, or one leg's stated duration changed, is a timing
     violation."""
     s = samples_of(good)
     d = good.to_dict()
-    rep = check({**d, "execution_time": d["execution_time"] + 0.5}, s, cell)
+    rep = check({**d, "execution_time": d["execution_time"] + 0.5}, s, cell, model=model)
     assert kinds(rep) == {ViolationKind.TIMING}
     segments = [dict(x) for x in d["segments"]]
     segments[2]["duration"] += 0.01
-    assert kinds(check({**d, "segments": segments}, s, cell)) == {ViolationKind.TIMING}
+    assert kinds(check({**d, "segments": segments}, s, cell, model=model)) == {ViolationKind.TIMING}
 
 
-def test_a_joint_past_its_limit_is_rejected(good, cell):
+def test_a_joint_past_its_limit_is_rejected(good, cell, model):
     """A sample with joint 1 just past the URDF's upper limit is a position-limit violation naming q1."""
     s = samples_of(good)
     q = s.q.copy()
     q[len(q) // 2, 0] = 2.96706 + 1e-4
-    rep = check(good.to_dict(), replace(s, q=q), cell)
+    rep = check(good.to_dict(), replace(s, q=q), cell, model=model)
     assert any(v.kind is ViolationKind.POSITION_LIMIT and v.message.startswith("q1 ") for v in rep.violations)
 
 
@@ -166,11 +173,10 @@ def _brute_force(model: FclModel, P: np.ndarray):
     return hits, max(best, 0.0)
 
 
-def test_collisions_and_clearance_equal_brute_force(good, cell):
+def test_collisions_and_clearance_equal_brute_force(good, cell, model):
     """The bounding-box pruned collision search and the branch-and-bound worst clearance give exactly what
     checking every pair at every sample gives, on samples with and without collisions."""
     s = samples_of(good)
-    model = FclModel(cell.robot, cell.obstacles)
     Q = s.q[::24]
     P = model.poses(Q)
     hits, best = _brute_force(model, P)
@@ -185,6 +191,9 @@ def test_collisions_and_clearance_equal_brute_force(good, cell):
     P = model.poses(free)
     hits, best = _brute_force(model, P)
     assert len(free) > 5 and not hits and model.clearance(P)[0] == pytest.approx(best, abs=1e-12)
+    for n in range(12):  # one sample at a time: the pair of the smallest bound is often not the nearest
+        one = P[n : n + 1]
+        assert model.clearance(one)[0] == pytest.approx(_brute_force(model, one)[1], abs=1e-12)
 
 
 def test_turned_obstacles_give_the_brute_force_answers_too(cell):
@@ -291,13 +300,12 @@ def test_cli_check_takes_the_solves_robot_options(tmp_path, capsys):
     assert "robot is 'ur5'" in capsys.readouterr().err
 
 
-def test_the_boxes_of_an_exact_mesh_bound_every_point_of_its_triangles(cell):
+def test_the_boxes_of_an_exact_mesh_bound_every_point_of_its_triangles(cell, model):
     """Random points on the jig's triangles (the paper cell's largest exact mesh) each lie in one of its
     fine boxes and in one of its coarse boxes (in the mesh's frame): the clearance search's distance bound is
     a lower bound."""
     import trimesh
 
-    model = FclModel(cell.robot, cell.obstacles)
     ((b, (cc, ch, fc, fh)),) = [(b, p) for b, p in model.parts.items() if "jig" in model.bodies[b].name]
     jig = next(s for s in cell.obstacles if "jig" in s.name)
     mesh = trimesh.load(str(jig.mesh), force="mesh")

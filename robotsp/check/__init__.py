@@ -64,10 +64,11 @@ def check(
     acc_found, acceleration = v.acceleration_limits(samples, np.asarray(robot.acceleration, float))
     target_found, reached = v.targets(samples, stated, model)
     P = model.poses(samples.q)
-    hit_found, hits = v.collisions(samples, model, P)
+    gaps = model.gaps(P)  # bounds shared by the collision search and the clearance
+    hit_found, hits = v.collisions(samples, model, P, gaps)
     found += pos_found + vel_found + acc_found + v.legs(samples, stated) + target_found
     found += v.stated_times(samples, stated) + hit_found
-    dist, n, k = model.clearance(P, hits)
+    dist, n, k = model.clearance(P, hits, gaps)
     return CheckReport(
         samples=len(samples.t),
         duration=float(samples.t[-1] - samples.t[0]),

@@ -240,11 +240,17 @@ class FclModel:
                     out[r] = np.maximum(out[r], self._gap(c[:, None], h[:, None], cf, hf).min(axis=-1))
         return out
 
-    def collisions(self, P: np.ndarray) -> list[tuple[int, int]]:
-        """(sample, pair) of every pair in collision at the body poses P (N, B, 4, 4)."""
+    def gaps(self, P: np.ndarray) -> np.ndarray:
+        """(N, len(pairs)) lower bounds on every checked pair's distance at the body poses P (N, B, 4, 4), for
+        ``collisions`` and ``clearance`` to share."""
+        return self._gaps(P, self.pairs)
+
+    def collisions(self, P: np.ndarray, gaps: np.ndarray | None = None) -> list[tuple[int, int]]:
+        """(sample, pair) of every pair in collision at the body poses P (N, B, 4, 4); ``gaps``: ``gaps(P)``
+        if already computed."""
         if not len(self.pairs):
             return []
-        n, k = np.nonzero(self._gaps(P, self.pairs) <= 1e-9)
+        n, k = np.nonzero((self.gaps(P) if gaps is None else gaps) <= 1e-9)
         near = self._fine_gaps(P, n, self.pairs[k]) <= 1e-9
         return [(int(a), int(b)) for a, b in zip(n[near], k[near]) if self._collide(P[a], *self.pairs[b])]
 
@@ -252,22 +258,28 @@ class FclModel:
         """True where configuration q collides (any checked pair)."""
         return bool(self.collisions(self.poses(np.asarray(q, float)[None])))
 
-    def clearance(self, P: np.ndarray, skip=()) -> tuple[float, int, int]:
+    def clearance(self, P: np.ndarray, skip=(), gaps: np.ndarray | None = None) -> tuple[float, int, int]:
         """(distance, sample, pair) of the smallest distance between robot or tool and an obstacle over
         the body poses P, (inf, -1, -1) without obstacles. Exact: pairs are measured in increasing order of
         their bounding-box gap, a lower bound, until that bound exceeds the best distance found; colliding
-        (sample, pair) in ``skip`` count as 0."""
+        (sample, pair) in ``skip`` count as 0; ``gaps``: ``gaps(P)`` if already computed."""
         pairs = self.obstacle_pairs
         if not len(pairs):
             return np.inf, -1, -1
         touching = [(n, k) for n, k in skip if k in set(pairs.tolist())]
         if touching:
             return 0.0, *touching[0]
-        lb = self._gaps(P, self.pairs[pairs])
-        order = np.argsort(lb, axis=None)
-        bounds = lb.ravel()[order]
-        best, where = np.inf, (-1, -1)
+        lb = self._gaps(P, self.pairs[pairs]) if gaps is None else gaps[:, pairs]
         req = fcl.DistanceRequest()
+        # the distance at the smallest bound rules out every (sample, pair) whose bound is not below it
+        n0, k0 = np.unravel_index(int(np.argmin(lb)), lb.shape)
+        i, j = self.pairs[pairs[k0]]
+        dist = fcl.distance(self._place(P[n0], i), self._place(P[n0], j), req, fcl.DistanceResult())
+        best, where = max(dist, 0.0), (int(n0), int(pairs[k0]))
+        flat = lb.ravel()
+        below = np.flatnonzero(flat < best)
+        order = below[np.argsort(flat[below])]
+        bounds = flat[order]
         # in increasing order of the coarse bound, a block at a time; within a block, what the fine bound
         # or the coarse bound rules out against the best so far is not measured (the best only decreases)
         for s in range(0, len(order), BLOCK):

@@ -173,10 +173,10 @@ def stated_times(s, claim) -> list[Violation]:
     return found
 
 
-def collisions(s, model, P) -> tuple[list[Violation], list]:
+def collisions(s, model, P, gaps=None) -> tuple[list[Violation], list]:
     """Every checked pair in collision at any sample (the first time each pair collides): (violations,
-    colliding (sample, pair))."""
-    hits = model.collisions(P)
+    colliding (sample, pair)); ``gaps``: the model's bounds at P, if already computed."""
+    hits = model.collisions(P, gaps)
     first: dict[int, int] = {}
     for n, k in hits:
         first.setdefault(k, n)
