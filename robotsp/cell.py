@@ -243,7 +243,7 @@ def _arm(options: dict, obstacles, tool: Tool | None, base: np.ndarray) -> Robot
             standing = _root_links(desc.urdf_path)
     desc = replace(desc, standing_links=tuple(standing))
     return assemble(
-        desc, tool or desc.tool, tuple(obstacles), options.get("velocity", desc.velocity),
+        desc, tool or desc.default_tool, tuple(obstacles), options.get("velocity", desc.velocity),
         options.get("acceleration", desc.acceleration), options.get("home", desc.home), base,
         options.get("limits"),
     )  # fmt: skip

@@ -7,6 +7,7 @@ writes ``data/cells/airbus_vs060.yaml`` from ``cell_mapping``, and a test checks
 
 from __future__ import annotations
 
+import functools
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -278,6 +279,7 @@ def cell_mapping(root: Path | None = None) -> dict:
     }
 
 
+@functools.cache
 def makita_drill(root: Path | None = None):
     """The paper's tool as a robotsp Tool: the Makita drill, its couplings and the Ensenso camera on the
     flange, the TCP at the drill tip, angle 0 of the free DoF OpenRAVE's for the panel's holes."""

@@ -330,7 +330,7 @@ def load_robot(
         desc = ROBOTS.get(name)
     return assemble(
         desc,
-        tool or desc.tool,
+        tool or desc.default_tool,
         tuple(obstacles),
         desc.velocity if velocity is None else velocity,
         desc.acceleration if acceleration is None else acceleration,

@@ -6,6 +6,7 @@ ready ``Robot``."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from enum import Enum
 from pathlib import Path
@@ -66,7 +67,7 @@ class RobotDescription:
     base_frame: str
     flange: str
     home: tuple[float, ...]
-    tool: Tool
+    tool: Tool | Callable[[], Tool]  # a callable builds it when first asked for (``default_tool``)
     srdf: str | None = None
     packages: tuple[tuple[str, str], ...] = ()
     package_roots: tuple[str, ...] = ()
@@ -97,6 +98,11 @@ class RobotDescription:
     @property
     def srdf_path(self) -> Path | None:
         return None if self.srdf is None else self.source.root() / self.srdf
+
+    @property
+    def default_tool(self) -> Tool:
+        """The tool the arm carries unless told otherwise."""
+        return self.tool if isinstance(self.tool, Tool) else self.tool()
 
     @property
     def package_map(self) -> dict[str, Path]:
@@ -162,7 +168,7 @@ DENSO_VS060 = RobotDescription(
     base_frame="base_link",
     flange="J6",
     home=tuple(np.radians(paper_cell.HOME_DEG)),
-    tool=paper_cell.makita_drill(),
+    tool=paper_cell.makita_drill,  # built from the paper's files when first used
     # the forearm's hull (a fork's) touches the flange for |q5| > 100°; their meshes stay >= 8 mm apart
     # over the whole q5 range and every q6 (tests/test_collision_geometry.py)
     disabled_pairs=(("J4", "J6"),),

@@ -288,6 +288,19 @@ def test_import_loads_only_what_is_used():
     assert out.strip() == "['robotsp._version'] True False True"
 
 
+def test_the_notebooks_imports_leave_numba_and_the_paper_s_files_until_used():
+    """The modules a notebook starts with load neither numba (RoboTSP+'s and Step 1's kernels load when they
+    run) nor the paper's OpenRAVE files (the registry's Makita drill is built when an arm first needs it)."""
+    code = (
+        "import sys; from robotsp import experiments, plots, provenance, results, methods, paper_cell; "
+        "print('numba' in sys.modules, paper_cell.makita_drill.cache_info().currsize); "
+        "from robotsp.robot_registry import ROBOTS; tool = ROBOTS.get('denso_vs060_openrave').default_tool; "
+        "print(tool.name, len(tool.shapes) > 0, paper_cell.makita_drill.cache_info().currsize)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split("\n")[:2] == ["False 0", "makita_drill True 1"]
+
+
 def _flange_in_base(robot, q):
     import pinocchio as pin
 

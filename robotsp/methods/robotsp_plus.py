@@ -10,7 +10,6 @@ from enum import Enum
 import numpy as np
 
 from ..errors import InputError
-from ..gtsp.search import improve
 from ..problem import Problem
 from ..solution import Solution
 from ..tsp import TSP_SOLVERS, solve_tsp
@@ -56,6 +55,8 @@ class RoboTSPPlus:
         tsp: str = "two_opt",
         objective: str = Objective.METRIC.value,
     ) -> Solution:
+        from ..gtsp.search import improve  # numba's kernels: loaded when RoboTSP+ runs, not on import
+
         TSP_SOLVERS.get(tsp)
         goal = objective_of(objective)
         searched = problem if goal is Objective.METRIC else replace(problem, metric="linear")
