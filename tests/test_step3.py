@@ -274,16 +274,17 @@ def test_plan_iterations_out_of_range_is_one_line(value, capsys):
 def test_robotsp_plus_rounds_alone_are_a_work_budget(monkeypatch, small):
     """RoboTSP+ with ``rounds`` and no time limit runs its search with no clock at all; with neither it
     falls back to its default CPU budget."""
+    import robotsp.gtsp.search as search
     import robotsp.methods.robotsp_plus as plus
 
     seen = []
-    real = plus.improve
+    real = search.improve
 
     def spy(*a, **kw):
         seen.append((kw["time_limit"], kw["rounds"]))
         return real(*a, **kw)
 
-    monkeypatch.setattr(plus, "improve", spy)
+    monkeypatch.setattr(search, "improve", spy)
     problem, _ = small
     a = solve(None, problem=problem, method="robotsp_plus", rounds=3)
     b = solve(None, problem=problem, method="robotsp_plus", rounds=3)

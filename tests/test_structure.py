@@ -278,27 +278,20 @@ def test_the_module_map_names_every_module_and_only_modules_that_exist():
 
 def test_import_loads_only_what_is_used():
     """``import robotsp`` imports none of its modules beyond the version; a public name imports its own
-    module on first use, and every name in ``__all__`` resolves."""
+    module on first use, and every name in ``__all__`` resolves. The modules a notebook starts with load
+    neither numba (RoboTSP+'s and Step 1's kernels load when they run) nor the paper's OpenRAVE files (the
+    registry builds the Makita drill when an arm first needs it)."""
     code = (
         "import sys, robotsp; early = sorted(m for m in sys.modules if m.startswith('robotsp.')); "
         "robotsp.Tasks; print(early, 'robotsp.tasks' in sys.modules, 'numba' in sys.modules, "
-        "all(getattr(robotsp, n) is not None for n in robotsp.__all__))"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip() == "['robotsp._version'] True False True"
-
-
-def test_the_notebooks_imports_leave_numba_and_the_paper_s_files_until_used():
-    """The modules a notebook starts with load neither numba (RoboTSP+'s and Step 1's kernels load when they
-    run) nor the paper's OpenRAVE files (the registry's Makita drill is built when an arm first needs it)."""
-    code = (
-        "import sys; from robotsp import experiments, plots, provenance, results, methods, paper_cell; "
+        "all(getattr(robotsp, n) is not None for n in robotsp.__all__)); "
+        "from robotsp import experiments, plots, provenance, results, methods, paper_cell; "
         "print('numba' in sys.modules, paper_cell.makita_drill.cache_info().currsize); "
         "from robotsp.robot_registry import ROBOTS; tool = ROBOTS.get('denso_vs060_openrave').default_tool; "
         "print(tool.name, len(tool.shapes) > 0, paper_cell.makita_drill.cache_info().currsize)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.split("\n")[:2] == ["False 0", "makita_drill True 1"]
+    assert out.split("\n")[:3] == ["['robotsp._version'] True False True", "False 0", "makita_drill True 1"]
 
 
 def _flange_in_base(robot, q):
