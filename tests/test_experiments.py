@@ -232,8 +232,9 @@ def test_two_jobs_give_the_serial_results(tsp, discretization):
         pd.testing.assert_frame_equal(par[name][cols], ser[cols])
 
 
-def test_dask_cluster_gives_the_serial_results(tsp, discretization):
-    """The same cases on a local dask cluster (by Client and by address) give the same rows."""
+def test_dask_cluster_gives_the_serial_results(tsp):
+    """The same cases on a local dask cluster, by Client and by address, give the same rows (the robot's
+    sweeps in worker processes are the joblib test's)."""
     distributed = pytest.importorskip("distributed")
     with (
         distributed.LocalCluster(
@@ -241,11 +242,10 @@ def test_dask_cluster_gives_the_serial_results(tsp, discretization):
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
-        by_client = ex.discretization_benchmark(SIZES, (1, 4), scheduler=client, robot=ROBOT, progress=False)
+        by_client = ex.tsp_benchmark(SIZES, scheduler=client, progress=False)
         by_address = ex.tsp_benchmark(SIZES, scheduler=cluster.scheduler_address, progress=False)
-    cols = DETERMINISTIC["discretization"]
-    pd.testing.assert_frame_equal(by_client[cols], discretization[cols])
     cols = DETERMINISTIC["tsp_solvers"]
+    pd.testing.assert_frame_equal(by_client[cols], tsp[cols])
     pd.testing.assert_frame_equal(by_address[cols], tsp[cols])
 
 
