@@ -270,6 +270,8 @@ class FclModel:
         if touching:
             return 0.0, *touching[0]
         lb = self._gaps(P, self.pairs[pairs]) if gaps is None else gaps[:, pairs]
+        if not lb.size:
+            return np.inf, -1, -1
         req = fcl.DistanceRequest()
         # the distance at the smallest bound rules out every (sample, pair) whose bound is not below it
         n0, k0 = np.unravel_index(int(np.argmin(lb)), lb.shape)
