@@ -48,18 +48,24 @@ def _holes() -> tuple[list[str], dict]:
     lines, times = [], {}
     warm = make_problem(panel.first(5), robot)  # loads the kernels and planners' code outside the timings
     plan_motion(solve(None, problem=warm, method="robotsp_plus", rounds=1), warm, seed=0)
-    for method, options in (("robotsp", {}), ("robotsp_plus", {"rounds": PLUS_ROUNDS})):
+    runs = (
+        ("robotsp", "robotsp", {}),
+        ("robotsp_plus", "robotsp_plus", {"rounds": PLUS_ROUNDS}),
+        ("robotsp_plus (time)", "robotsp_plus", {"rounds": PLUS_ROUNDS, "objective": "time"}),
+    )
+    for label, method, options in runs:
         t0 = time.process_time()
         problem = make_problem(panel, robot)
         sol = plan_motion(solve(None, problem=problem, method=method, **options), problem, seed=0)
         cpu = time.process_time() - t0
         lines += _record(f"245 holes, pi/4, {method} {options or ''}".rstrip(), sol, cpu)
-        times[method] = sol.execution_time
-    if None not in times.values():
-        lines.append(
-            f"RoboTSP+ execution time {100 * (times['robotsp_plus'] / times['robotsp'] - 1):+.1f} % against "
-            "RoboTSP's (goal <= -15 %)"
-        )
+        times[label] = sol.execution_time
+    for label in ("robotsp_plus", "robotsp_plus (time)"):
+        if times[label] is not None and times["robotsp"] is not None:
+            lines.append(
+                f"{label} execution time {100 * (times[label] / times['robotsp'] - 1):+.1f} % against "
+                "RoboTSP's (goal <= -15 %)"
+            )
     return lines, times
 
 
