@@ -67,9 +67,13 @@ def test_bad_dt_is_refused(value):
 @pytest.mark.parametrize("args, needle", [
     (["--method", "exact", "--tsp", "magic"], "does not take option(s) tsp"),
     (["--method", "gtsp_pyvrp", "--tsp", "exact"], "does not take option(s) tsp"),
+    (["--method", "robotsp", "--objective", "time"], "does not take option(s) objective"),
+    (["--method", "robotsp_plus", "--rounds", "1", "--objective", "fast"],
+     "unknown robotsp_plus objective 'fast'; choose one of: metric, time"),
 ])  # fmt: skip
 def test_tsp_option_for_a_method_that_does_not_take_it(args, needle):
-    """--tsp is refused by name for methods without a Step 1 solver, never silently ignored."""
+    """--tsp is refused by name for methods without a Step 1 solver, never silently ignored; so is a
+    method option of another method, or an unknown value of one."""
     one_line(run_cli("solve", "--first", "3", "--no-plan", *args), EXIT_BAD_INPUT, needle)
 
 
