@@ -170,6 +170,14 @@ class FclModel:
             > 0
         )
 
+    def _distance(self, poses, k: int) -> float:
+        """Distance of checked pair ``k`` at the body poses ``poses`` (fcl's: negative where they overlap)."""
+        i, j = self.pairs[k]
+        d = fcl.distance(
+            self._place(poses, i), self._place(poses, j), fcl.DistanceRequest(), fcl.DistanceResult()
+        )
+        return d
+
     def _box_in(self, Ti: np.ndarray, Tj: np.ndarray, i: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The boxes (centres, half extents) of bodies ``i`` at poses ``Ti``, as boxes aligned with the frames
         at poses ``Tj`` (poses (..., K, 4, 4), ``i`` (K,)): each holds its body, however the two turn."""
@@ -272,12 +280,9 @@ class FclModel:
         lb = self._gaps(P, self.pairs[pairs]) if gaps is None else gaps[:, pairs]
         if not lb.size:
             return np.inf, -1, -1
-        req = fcl.DistanceRequest()
         # the distance at the smallest bound rules out every (sample, pair) whose bound is not below it
         n0, k0 = np.unravel_index(int(np.argmin(lb)), lb.shape)
-        i, j = self.pairs[pairs[k0]]
-        dist = fcl.distance(self._place(P[n0], i), self._place(P[n0], j), req, fcl.DistanceResult())
-        best, where = max(dist, 0.0), (int(n0), int(pairs[k0]))
+        best, where = max(self._distance(P[n0], pairs[k0]), 0.0), (int(n0), int(pairs[k0]))
         flat = lb.ravel()
         below = np.flatnonzero(flat < best)
         order = below[np.argsort(flat[below])]
@@ -295,9 +300,7 @@ class FclModel:
                     break
                 if fine[t] >= best:
                     continue
-                i, j = self.pairs[pairs[kk[t]]]
-                res = fcl.DistanceResult()
-                dist = fcl.distance(self._place(P[n[t]], i), self._place(P[n[t]], j), req, res)
+                dist = self._distance(P[n[t]], pairs[kk[t]])
                 if dist < best:
                     best, where = max(dist, 0.0), (int(n[t]), int(pairs[kk[t]]))
         return best, *where
