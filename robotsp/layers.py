@@ -44,15 +44,17 @@ def free_dof_angles(step: float) -> np.ndarray:
 
 def target_frames(tool_positions, directions, angles) -> np.ndarray:
     """(n, k, 4, 4) tool frames: origin at the tip position, x along the drilling direction, turned by each
-    angle."""
+    angle (k angles for every target, or (n, k): each target its own)."""
     d = np.asarray(directions, dtype=float)
     helper = np.where((np.abs(d[:, 2]) < 0.9)[:, None], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0])
     y = np.cross(helper, d)
     y /= np.linalg.norm(y, axis=1, keepdims=True)
     z = np.cross(d, y)
-    c, s = np.cos(angles)[None, :, None], np.sin(angles)[None, :, None]
+    a = np.asarray(angles, dtype=float)
+    a = a[None] if a.ndim == 1 else a
+    c, s = np.cos(a)[..., None], np.sin(a)[..., None]
     yk, zk = c * y[:, None] + s * z[:, None], -s * y[:, None] + c * z[:, None]
-    T = np.zeros((len(d), len(angles), 4, 4))
+    T = np.zeros((len(d), a.shape[1], 4, 4))
     T[..., :3, 0] = d[:, None]
     T[..., :3, 1], T[..., :3, 2] = yk, zk
     T[..., :3, 3] = np.asarray(tool_positions)[:, None]
@@ -62,7 +64,7 @@ def target_frames(tool_positions, directions, angles) -> np.ndarray:
 
 def sweep_frames(robot, tool_positions, directions, angles) -> np.ndarray:
     """(n, k, 4, 4) world tool frames of the free-DoF sweep: ``target_frames`` in the robot's base frame (so
-    angle 0 turns with the base), turned by the tool's reference angle plus each angle."""
+    angle 0 turns with the base), turned by the tool's reference angle plus each angle ((k,) or (n, k))."""
     B = robot.base_pose
     R, t = B[:3, :3], B[:3, 3]
     angles = robot.tool.reference_angle + np.asarray(angles, dtype=float)
@@ -84,7 +86,7 @@ class Layers:
     layer.
 
     ``angle`` and ``branch`` say which free-DoF angle (0 for a fixed orientation) and IK branch produced
-    each configuration;
+    each configuration (branch -1: added by ``including``, e.g. a refined angle between the step's);
     ``targets`` are the task-file indices of the kept targets and ``rows`` their rows in the given Tasks;
     ``skipped`` lists the task-file indices of targets with no valid configuration."""
 
@@ -113,6 +115,37 @@ class Layers:
     @property
     def total(self) -> int:
         return int(self.offsets[-1])
+
+    def including(self, rows, configs, angles=None) -> tuple[Layers, np.ndarray]:
+        """These layers with ``configs[j]`` in layer ``rows[j]`` (distinct rows), added at its end where the
+        layer does not hold it already (to 1e-9 rad; its angle given or NaN, its branch -1), and each one's
+        index in its layer."""
+        rows = np.asarray(rows, dtype=int)
+        configs = np.asarray(configs, dtype=float).reshape(len(rows), -1)
+        index = np.empty(len(rows), dtype=np.intp)
+        missing = np.zeros(len(rows), dtype=bool)
+        for j, (r, q) in enumerate(zip(rows, configs)):
+            gap = np.abs(self.layer(r) - q).max(axis=1, initial=0.0)
+            k = int(np.argmin(gap)) if gap.size else -1
+            missing[j] = k < 0 or gap[k] > 1e-9
+            index[j] = self.counts[r] if missing[j] else k
+        if not missing.any():
+            return self, index
+        at = self.offsets[rows[missing] + 1]
+        added = np.zeros(len(self), dtype=int)
+        added[rows[missing]] = 1
+        angle = np.full(len(rows), np.nan) if angles is None else np.asarray(angles, dtype=float)
+        layers = Layers(
+            np.insert(self.configs, at, configs[missing], axis=0),
+            np.concatenate([[0], np.cumsum(self.counts + added)]).astype(int),
+            np.insert(self.angle, at, angle[missing]),
+            np.insert(self.branch, at, -1),
+            self.targets,
+            self.rows,
+            self.skipped,
+            self.step,
+        )
+        return layers, index
 
     def subset(self, rows) -> Layers:
         """The layers of the given rows (positions in ``targets``), in that order."""
@@ -193,12 +226,11 @@ def _unreachable(tasks, robot, step, indices, worker=None) -> UnreachableError:
     return unreachable_error(tasks, robot, indices, lambda t: candidates(t, robot, step), worker)
 
 
-def candidates(tasks, robot, step: float = np.pi / 4) -> np.ndarray:
-    """(n, k, b, dof) every IK solution (NaN where none) of each of the k swept poses of each target."""
-    angles = free_dof_angles(step)
-    if tasks.orientations is not None:
-        angles = angles[:1]
+def candidates(tasks, robot, step: float = np.pi / 4, angles=None) -> np.ndarray:
+    """(n, k, b, dof) every IK solution (NaN where none) of each of the k swept poses of each target: the
+    step's angles, or the given ones ((k,) or (n, k); free-DoF targets only)."""
     if tasks.orientations is None:
+        angles = free_dof_angles(step) if angles is None else angles
         tips = sweep_frames(robot, tasks.tool_positions, tasks.directions, angles)
     else:
         tips = pose_frames(tasks.tool_positions, tasks.orientations)[:, None]

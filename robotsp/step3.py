@@ -269,10 +269,11 @@ def plan_motion(
         return solution
     options = options or Step3Options()
     planner = LegPlanner(problem.robot, options.budget, worker=worker)
-    legs = _Legs(problem, planner, seed)
     index = {int(t): r for r, t in enumerate(problem.layers.targets)}
     rows = np.array([index[int(t)] for t in solution.order], dtype=np.intp)
-    choice = _local_choice(problem, rows, solution.configurations)
+    layers, choice = problem.layers.including(rows, solution.configurations)  # e.g. refined angles
+    problem = replace(problem, layers=layers)
+    legs = _Legs(problem, planner, seed)
     s = _Search(legs, rows, choice, options)
     complete = s.repair()
     before = s.execution_time() if complete else None
@@ -314,17 +315,6 @@ def _planner_aware(s: _Search) -> tuple[int, bool]:
             best = (s.execution_time(), s.choice)
     s.choice = best[1]
     return rounds, converged
-
-
-def _local_choice(problem: Problem, rows: np.ndarray, configurations: np.ndarray) -> np.ndarray:
-    """Each configuration's index in its target's layer (the nearest, to be robust to rounding)."""
-    return np.array(
-        [
-            int(np.argmin(np.abs(problem.layers.layer(r) - q).sum(axis=1)))
-            for r, q in zip(rows, configurations)
-        ],
-        dtype=np.intp,
-    )
 
 
 def _result(solution: Solution, problem: Problem, s: _Search, before, rounds, cpu: dict) -> Solution:
