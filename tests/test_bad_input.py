@@ -70,6 +70,9 @@ def test_bad_dt_is_refused(value):
     (["--method", "robotsp", "--objective", "time"], "does not take option(s) objective"),
     (["--method", "robotsp_plus", "--rounds", "1", "--objective", "fast"],
      "unknown robotsp_plus objective 'fast'; choose one of: metric, time"),
+    (["--method", "robotsp", "--refine", "2"], "does not take option(s) refine"),
+    (["--method", "robotsp_plus", "--rounds", "1", "--refine", "-1"],
+     "robotsp_plus refine must be >= 0, got -1"),
 ])  # fmt: skip
 def test_tsp_option_for_a_method_that_does_not_take_it(args, needle):
     """--tsp is refused by name for methods without a Step 1 solver, never silently ignored; so is a

@@ -12,6 +12,7 @@ import numpy as np
 
 from robotsp import make_problem, paper, solve
 from robotsp.bench.cell import pipe_rack
+from robotsp.bench.plus import FINE
 from robotsp.cell import default_cell, load_cell
 from robotsp.experiments import subset
 from robotsp.paper import SIZES
@@ -52,6 +53,7 @@ def _holes() -> tuple[list[str], dict]:
         ("robotsp", "robotsp", {}),
         ("robotsp_plus", "robotsp_plus", {"rounds": PLUS_ROUNDS}),
         ("robotsp_plus (time)", "robotsp_plus", {"rounds": PLUS_ROUNDS, "objective": "time"}),
+        ("robotsp_plus (time, refined)", "robotsp_plus", FINE),
     )
     for label, method, options in runs:
         t0 = time.process_time()
@@ -60,7 +62,7 @@ def _holes() -> tuple[list[str], dict]:
         cpu = time.process_time() - t0
         lines += _record(f"245 holes, pi/4, {method} {options or ''}".rstrip(), sol, cpu)
         times[label] = sol.execution_time
-    for label in ("robotsp_plus", "robotsp_plus (time)"):
+    for label in ("robotsp_plus", "robotsp_plus (time)", "robotsp_plus (time, refined)"):
         if times[label] is not None and times["robotsp"] is not None:
             lines.append(
                 f"{label} execution time {100 * (times[label] / times['robotsp'] - 1):+.1f} % against "

@@ -13,6 +13,7 @@ from ..errors import InputError
 from ..problem import Problem
 from ..solution import Solution
 from ..tsp import TSP_SOLVERS, solve_tsp
+from ..validate import integer
 
 #: CPU seconds of Steps 1–2 and the search when neither a time limit nor a number of rounds is given
 DEFAULT_TIME_LIMIT = 2.0
@@ -40,7 +41,8 @@ class RoboTSPPlus:
     while the CPU budget (``time_limit`` s, Steps 1–2 included) or ``rounds`` last. ``rounds`` alone is a
     work budget: the same answer on any machine; neither given: DEFAULT_TIME_LIMIT s. ``objective="time"``
     searches on the legs' straight-line durations instead of the problem's metric (the reported C-space cost
-    stays the problem's)."""
+    stays the problem's). ``refine=N`` then refines each target's free-DoF angle between the step's, over N
+    levels (``robotsp.refine``: a fixed amount of work, after the budget; 0: the step's angles only)."""
 
     name = "robotsp_plus"
     display_name = "RoboTSP+"
@@ -54,11 +56,13 @@ class RoboTSPPlus:
         rounds: int | None = None,
         tsp: str = "two_opt",
         objective: str = Objective.METRIC.value,
+        refine: int = 0,
     ) -> Solution:
         from ..gtsp.search import improve  # numba's kernels: loaded when RoboTSP+ runs, not on import
 
         TSP_SOLVERS.get(tsp)
         goal = objective_of(objective)
+        integer(refine, "robotsp_plus refine", low=0)
         searched = problem if goal is Objective.METRIC else replace(problem, metric="linear")
         if time_limit is None and rounds is None:
             time_limit = DEFAULT_TIME_LIMIT
@@ -81,10 +85,13 @@ class RoboTSPPlus:
         )
         dp = res.info["start_dp_time"]
         cpu = {"tsp": t_tsp, "sequence": dp, "search": res.info["cpu_time"] - dp}
-        return problem.solution(
-            self.name,
-            res.order,
-            res.choice,
-            cpu,
-            info={"tsp_solver": tsp, "objective": goal.value, "start_cost": res.start_cost, **res.info},
-        )
+        info = {"tsp_solver": tsp, "objective": goal.value, "start_cost": res.start_cost, **res.info}
+        choice = res.choice
+        if refine:
+            from ..refine import refine as refine_angles
+
+            r = refine_angles(problem, res.order, res.choice, searched.cost, levels=refine)
+            problem, choice, cpu["refine"] = r.problem, r.choice, r.cpu_time
+            info["refine"] = {"levels": r.levels, "collision_checks": r.collision_checks,
+                              "before": r.start_cost, "after": r.cost}  # fmt: skip
+        return problem.solution(self.name, res.order, choice, cpu, info=info)
