@@ -11,6 +11,7 @@ from robotsp import make_problem, solve
 from robotsp.layers import candidates, sweep_frames
 from robotsp.refine import level_offsets, refine
 from robotsp.step3 import plan_motion
+from robotsp.tasks import Tasks
 
 
 @pytest.fixture(scope="module")
@@ -122,3 +123,16 @@ def test_robotsp_plus_refines_and_step3_plans_the_refined_configurations(problem
                 for t, q in zip(b.order, b.configurations)]  # fmt: skip
     assert sum(off_grid) > len(off_grid) // 2
     assert b.execution_time < a.execution_time
+
+
+def test_fixed_orientations_have_no_free_dof_to_refine(problem15):
+    """Targets with fixed orientations keep their configurations: no level runs, nothing is checked."""
+    sol = solve(None, problem=problem15)
+    robot = problem15.robot
+    frames = np.array([robot.tool_pose(q)[:3, :3] for q in sol.configurations])
+    tasks = problem15.tasks.subset([int(np.flatnonzero(problem15.tasks.indices == t)[0]) for t in sol.order])
+    posed = make_problem(Tasks.from_poses(tasks.positions, frames), robot)
+    rows, choice = np.arange(len(posed.layers)), np.zeros(len(posed.layers), dtype=int)
+    r = refine(posed, rows, choice, levels=3)
+    assert r.levels == 0 and r.collision_checks == 0 and r.problem.layers is posed.layers
+    assert np.array_equal(r.choice, choice) and r.cost == r.start_cost
