@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import importlib.metadata
 import importlib.resources
+import os
 from functools import cache
 from pathlib import Path
 
@@ -22,6 +23,23 @@ def data_dir() -> Path:
 def airbus_panel_csv() -> Path:
     """The Airbus Shopfloor Challenge panel's task file."""
     return data_dir() / "airbus_panel.csv"
+
+
+def cache_root() -> Path:
+    """robotsp's cache folder (expanded xacro files, parsed meshes): ``$ROBOTSP_CACHE``, else
+    ``$XDG_CACHE_HOME/robotsp`` (``~/.cache/robotsp``)."""
+    root = os.environ.get("ROBOTSP_CACHE") or Path(os.environ.get("XDG_CACHE_HOME", "~/.cache")) / "robotsp"
+    return Path(root).expanduser()
+
+
+def write_atomically(out: Path, data: bytes) -> Path:
+    """``data`` written to ``out`` (its folder made) through a temporary file beside it: a process reading
+    ``out`` meanwhile sees the old file or the whole new one, never a part."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f"{out.name}.tmp{os.getpid()}")
+    tmp.write_bytes(data)
+    tmp.replace(out)
+    return out
 
 
 @cache

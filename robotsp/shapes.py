@@ -3,6 +3,10 @@ shapes alike, and the coal geometry the collision checks use for each."""
 
 from __future__ import annotations
 
+import hashlib
+import importlib.metadata
+import io
+import zipfile
 from dataclasses import dataclass, field
 from enum import Enum
 from functools import cache
@@ -12,6 +16,7 @@ import coal
 import numpy as np
 
 from .errors import InputError, shown
+from .paths import cache_root, write_atomically
 
 
 class ShapeKind(Enum):
@@ -135,6 +140,48 @@ def mesh_fault(vertices: np.ndarray, faces: np.ndarray) -> str | None:
 
 @cache
 def _mesh(path: Path):
+    """A mesh file's arrays: from robotsp's cache when it holds them for these bytes, else read with trimesh
+    (imported only then: it takes longer to import than the rest of a cell to load) and cached."""
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise InputError(f"mesh file {path} cannot be read: {e.strerror or type(e).__name__}") from None
+    cached = _mesh_cache_file(path, data)
+    arrays = _cached_mesh(cached)
+    if arrays is None:
+        arrays = _read_mesh(path)
+        try:
+            buf = io.BytesIO()
+            np.savez(buf, vertices=arrays[0], faces=arrays[1])
+            write_atomically(cached, buf.getvalue())
+        except OSError:  # a read-only or full cache folder: the mesh is read again next time
+            pass
+    return arrays
+
+
+def _mesh_cache_file(path: Path, data: bytes) -> Path:
+    """The cache file of a mesh: keyed by its bytes, its format (the suffix) and the trimesh that read it."""
+    key = hashlib.sha256(f"{path.suffix.lower()}\0{importlib.metadata.version('trimesh')}\0".encode())
+    key.update(data)
+    return cache_root() / "meshes" / f"{key.hexdigest()[:32]}.npz"
+
+
+def _cached_mesh(cached: Path) -> tuple[np.ndarray, np.ndarray] | None:
+    """The arrays a cache file holds, or None when it is missing, unreadable or not a valid mesh."""
+    try:
+        with np.load(cached, allow_pickle=False) as z:
+            vertices, faces = np.asarray(z["vertices"], dtype=float), np.asarray(z["faces"])
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+        return None
+    shaped = vertices.ndim == faces.ndim == 2 and vertices.shape[1] == faces.shape[1] == 3
+    if not shaped or faces.dtype.kind != "i" or len(faces) == 0 or len(vertices) < 4:
+        return None
+    if mesh_fault(vertices, faces):
+        return None
+    return vertices, faces.astype(np.int64)
+
+
+def _read_mesh(path: Path) -> tuple[np.ndarray, np.ndarray]:
     import trimesh
 
     try:
@@ -152,7 +199,8 @@ def _mesh(path: Path):
 
 
 def mesh_arrays(path, scale=(1.0, 1.0, 1.0)) -> tuple[np.ndarray, np.ndarray]:
-    """(vertices (V,3) scaled, faces (F,3)) of a mesh file, read with trimesh (cached per file)."""
+    """(vertices (V,3) scaled, faces (F,3)) of a mesh file, read with trimesh once per process and once per
+    content (robotsp's cache folder, ``robotsp.paths.cache_root``)."""
     vertices, faces = _mesh(Path(path).resolve())
     return vertices * np.asarray(scale, dtype=float), faces
 

@@ -24,6 +24,7 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import InputError, shown
+from .paths import cache_root, write_atomically
 
 #: the largest magnitude of a length (m), angle (rad) or limit a URDF may hold: larger ones are typing errors
 MAX_MAGNITUDE = 1e6
@@ -130,9 +131,8 @@ def resolve_packages(urdf, packages: dict, name: str, package_dirs=()) -> str:
 
 
 def cache_dir() -> Path:
-    """Where expanded ``.xacro`` files are kept: ``$ROBOTSP_CACHE``, else the user's cache folder."""
-    root = os.environ.get("ROBOTSP_CACHE") or Path(os.environ.get("XDG_CACHE_HOME", "~/.cache")) / "robotsp"
-    return Path(root).expanduser() / "urdf"
+    """Where expanded ``.xacro`` files are kept: ``urdf/`` in robotsp's cache folder."""
+    return cache_root() / "urdf"
 
 
 @contextmanager
@@ -179,11 +179,7 @@ def expand_xacro(path, args: dict | None = None, package_dirs=()) -> Path:
     for package, folder in found.items():
         xml = xml.replace(f"package://{package}/", f"{folder}/")
     xml = _relative_meshes(xml, path.parent)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(f".tmp{os.getpid()}")
-    tmp.write_text(xml)
-    tmp.replace(out)
-    return out
+    return write_atomically(out, xml.encode())
 
 
 def _cached(path: Path, xml: str, tag: str) -> Path:
@@ -191,12 +187,7 @@ def _cached(path: Path, xml: str, tag: str) -> Path:
     out = (
         cache_dir() / f"{path.name.split('.')[0]}-{tag}-{hashlib.sha256(xml.encode()).hexdigest()[:16]}.urdf"
     )
-    if not out.is_file():
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = out.with_suffix(f".tmp{os.getpid()}")
-        tmp.write_text(xml)
-        tmp.replace(out)
-    return out
+    return out if out.is_file() else write_atomically(out, xml.encode())
 
 
 def revolute_copy(path, package_dirs=()) -> Path:

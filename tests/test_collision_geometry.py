@@ -211,3 +211,65 @@ def test_a_mesh_obstacle_measures_its_distance(capfd):
     assert d == pytest.approx(1.0, abs=1e-9)
     out, err = capfd.readouterr()
     assert "not implemented" not in out + err
+
+
+def _fresh_mesh_cache(monkeypatch, tmp_path):
+    from robotsp import shapes
+
+    monkeypatch.setenv("ROBOTSP_CACHE", str(tmp_path / "cache"))
+    shapes._mesh.cache_clear()
+    return shapes
+
+
+def test_mesh_cache_holds_what_trimesh_reads_and_is_rebuilt_when_broken(monkeypatch, tmp_path):
+    """A mesh is read with trimesh once per content: the cached arrays equal trimesh's own reading of the
+    file; a cache file cut short, of faces naming missing vertices, or of another shape is ignored and
+    written again; an edited file gets a cache file of its own."""
+    import trimesh
+
+    shapes = _fresh_mesh_cache(monkeypatch, tmp_path)
+    src = tmp_path / "box.stl"
+    trimesh.creation.box((0.2, 0.3, 0.4)).export(src)
+    ref = trimesh.load(str(src), force="mesh")
+    v, f = shapes.mesh_arrays(src)
+    assert np.array_equal(v, ref.vertices) and np.array_equal(f, ref.faces) and f.dtype == np.int64
+    (cached,) = (tmp_path / "cache" / "meshes").glob("*.npz")
+    good = cached.read_bytes()
+    for broken in (good[: len(good) // 2], b"not a zip file"):
+        cached.write_bytes(broken)
+        shapes._mesh.cache_clear()
+        v, f = shapes.mesh_arrays(src)
+        assert np.array_equal(v, ref.vertices) and np.array_equal(f, ref.faces)
+        assert cached.read_bytes() == good
+    for vertices, faces in ((ref.vertices, ref.faces + 100), (ref.vertices[:, :2], ref.faces)):
+        np.savez(cached, vertices=vertices, faces=faces)
+        shapes._mesh.cache_clear()
+        v, f = shapes.mesh_arrays(src)
+        assert np.array_equal(v, ref.vertices) and np.array_equal(f, ref.faces)
+    trimesh.creation.box((0.5, 0.3, 0.4)).export(src)
+    shapes._mesh.cache_clear()
+    v, _ = shapes.mesh_arrays(src)
+    assert np.ptp(v[:, 0]) == pytest.approx(0.5)
+    assert len(list((tmp_path / "cache" / "meshes").glob("*.npz"))) == 2
+
+
+def test_a_cell_loads_without_trimesh_once_its_meshes_are_cached(tmp_path):
+    """Loading the default cell reads its meshes with trimesh the first time only: a second process loads
+    them from the cache without importing trimesh, and builds the same collision model."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import json, sys\n"
+        "from robotsp.cell import default_cell\n"
+        "g = default_cell().robot.collision_model\n"
+        "print(json.dumps(['trimesh' in sys.modules, sum(o.geometry.num_tris for o in g.geometryObjects"
+        " if hasattr(o.geometry, 'num_tris'))]))\n"
+    )
+    env = {**os.environ, "ROBOTSP_CACHE": str(tmp_path / "cache")}
+    runs = [json.loads(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                                      check=True).stdout) for _ in range(2)]  # fmt: skip
+    assert runs[0][0] and not runs[1][0]
+    assert runs[0][1] == runs[1][1] > 10_000
