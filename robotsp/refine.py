@@ -10,7 +10,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .layers import candidates
+from .layers import BATCH_CANDIDATES, candidates
 from .problem import Problem
 from .sequence import CostFn, shortest_layered_path
 from .validate import integer
@@ -67,7 +67,7 @@ def refine(
         tasks = problem.tasks.subset(L.rows[rows])
         for level in range(levels):
             A = angle[:, None] + level_offsets(L.step, level)[None]
-            C, ok = _nearest(robot, Q, candidates(tasks, robot, L.step, A))
+            C, ok = _nearest_sweep(robot, tasks, L.step, Q, A)
             Q, angle, best, n = _level(problem, Q, angle, A, C, ok, cost, worker)
             checks += n
     layers, index = L.including(rows, Q, angle)
@@ -75,6 +75,19 @@ def refine(
         replace(problem, layers=layers), index, best, start, levels if free else 0, checks,
         time.process_time() - t0,
     )  # fmt: skip
+
+
+def _nearest_sweep(robot, tasks, step: float, Q: np.ndarray, A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``_nearest`` of the IK solutions at angles ``A``, for batches of targets of at most BATCH_CANDIDATES
+    candidates (the memory of many targets)."""
+    n = len(Q)
+    per = max(1, BATCH_CANDIDATES // (A.shape[1] * robot.ik(step).max_solutions))
+    parts = []
+    for s in range(0, n, per):
+        batch = slice(s, min(s + per, n))
+        sweep = candidates(tasks.subset(np.arange(batch.start, batch.stop)), robot, step, A[batch])
+        parts.append(_nearest(robot, Q[batch], sweep))
+    return np.concatenate([c for c, _ in parts]), np.concatenate([ok for _, ok in parts])
 
 
 def _nearest(robot, Q: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

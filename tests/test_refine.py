@@ -136,3 +136,17 @@ def test_fixed_orientations_have_no_free_dof_to_refine(problem15):
     r = refine(posed, rows, choice, levels=3)
     assert r.levels == 0 and r.collision_checks == 0 and r.problem.layers is posed.layers
     assert np.array_equal(r.choice, choice) and r.cost == r.start_cost
+
+
+def test_batches_of_targets_give_the_same_refinement(problem15, monkeypatch):
+    """Candidates computed for a few targets at a time (as for many targets, to bound the memory) give the
+    same refined configurations and cost as all at once."""
+    import robotsp.refine as refine_module
+
+    rows, choice = np.arange(len(problem15.layers)), np.zeros(len(problem15.layers), dtype=int)
+    whole = refine(problem15, rows, choice, levels=2)
+    per_batch = 2 * 8 * problem15.robot.ik(problem15.layers.step).max_solutions  # 2 targets at level 0
+    monkeypatch.setattr(refine_module, "BATCH_CANDIDATES", per_batch)
+    batched = refine(problem15, rows, choice, levels=2)
+    assert batched.cost == whole.cost
+    assert np.array_equal(batched.problem.layers.configs, whole.problem.layers.configs)
