@@ -139,14 +139,28 @@ def test_fixed_orientations_have_no_free_dof_to_refine(problem15):
 
 
 def test_batches_of_targets_give_the_same_refinement(problem15, monkeypatch):
-    """Candidates computed for a few targets at a time (as for many targets, to bound the memory) give the
-    same refined configurations and cost as all at once."""
+    """Candidates computed for a few targets at a time (as for many targets, to bound the memory): at every
+    angle, the IK solution within the limits nearest that target's configuration (brute force, from a random
+    branch at each target), and the same refinement as all at once."""
     import robotsp.refine as refine_module
 
-    rows, choice = np.arange(len(problem15.layers)), np.zeros(len(problem15.layers), dtype=int)
+    L, robot = problem15.layers, problem15.robot
+    rows, choice = np.arange(len(L)), np.zeros(len(L), dtype=int)
     whole = refine(problem15, rows, choice, levels=2)
-    per_batch = 2 * 8 * problem15.robot.ik(problem15.layers.step).max_solutions  # 2 targets at level 0
+    per_batch = 2 * 8 * robot.ik(L.step).max_solutions  # 2 targets at a time at level 0
     monkeypatch.setattr(refine_module, "BATCH_CANDIDATES", per_batch)
+    at = L.offsets[:-1] + np.random.default_rng(0).integers(L.counts)  # a random branch at each target
+    Q, angle = L.configs[at], L.angle[at]
+    A = angle[:, None] + level_offsets(L.step, 0)[None]
+    tasks = problem15.tasks.subset(L.rows)
+    C, ok = refine_module._nearest_sweep(robot, tasks, L.step, Q, A)
+    for i in range(len(L)):
+        for j in range(A.shape[1]):
+            every = candidates(tasks.subset([i]), robot, L.step, A[i : i + 1, j : j + 1])[0, 0]
+            valid = [q for q in every if np.isfinite(q).all() and robot.within_limits(q[None])[0]]
+            assert ok[i, j] == bool(valid)
+            if valid:
+                assert np.array_equal(C[i, j], min(valid, key=lambda q: np.abs(q - Q[i]).max()))
     batched = refine(problem15, rows, choice, levels=2)
     assert batched.cost == whole.cost
     assert np.array_equal(batched.problem.layers.configs, whole.problem.layers.configs)
