@@ -67,7 +67,7 @@ lock:
 	  $(if $(UPGRADE),--upgrade) -q -o $(LOCK)
 	$(PY) tools/lock_versions.py $(LOCK) environment.md
 
-# numba's kernels compiled into their cache (about a minute when they are not: RoboTSP+'s beside Step 1's and
+# numba's kernels compiled into their cache (about 40 s when they are not: RoboTSP+'s beside Step 1's and
 # pyright), lint, format and types first: else the test processes starting before they are cached wait for
 # the one compiling them (robotsp.kernel_lock). Then the tests on every core (pytest-xdist; worksteal
 # keeps both cores busy to the end). pytest exits 5 when it collects no test: that is a failure of the suite,

@@ -89,12 +89,12 @@ def test_no_module_imports_one_that_imports_it_back():
 MAX_MODULE_LINES, MAX_FUNCTION_LINES = 600, 80
 
 
-def _is_numba_kernel(node: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
+def _is_numba_kernel(node: ast.FunctionDef | ast.AsyncFunctionDef, names=("jit", "njit")) -> bool:
     """Decorated by numba's ``jit`` or ``njit`` (bare or called, by name or as ``numba.njit``, or the alias
     ``jit`` of robotsp/gtsp/search/tour.py): a kernel is one body for the compiler, left whole."""
     for d in node.decorator_list:
         f = d.func if isinstance(d, ast.Call) else d
-        if (f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", None)) in ("jit", "njit"):
+        if (f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", None)) in names:
             return True
     return False
 
@@ -118,6 +118,50 @@ def _too_long(root: Path) -> list[str]:
 def test_modules_and_functions_stay_short():
     """No module of robotsp/ is over 600 lines and no function outside a numba kernel over 80."""
     assert _too_long(PACKAGE) == []
+
+
+def _literal_flags(path: Path, kernels: set[str]) -> list[str]:
+    """Calls inside the numba kernels of ``path`` (calls from Python pass run-time values) to one of
+    ``kernels`` with a constant True, False or integer argument."""
+    found = []
+    bodies = [n for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.FunctionDef)]
+    calls = [c for f in bodies if _is_numba_kernel(f, ("jit", "njit", "inline")) for c in ast.walk(f)]
+    for node in dict.fromkeys(calls):
+        if isinstance(node, ast.Call) and getattr(node.func, "id", None) in kernels:
+            for a in [*node.args, *(k.value for k in node.keywords)]:
+                v = a.operand if isinstance(a, ast.UnaryOp) else a
+                if isinstance(v, ast.Constant) and isinstance(v.value, (bool, int)):
+                    found.append(f"{path.name}:{node.lineno} {node.func.id}({ast.unparse(a)})")
+    return found
+
+
+def test_kernels_call_kernels_with_no_literal_flag(tmp_path):
+    """A numba kernel calling another (not inlined) with a constant (True, -1) makes numba compile the
+    callee once per value (a literal type): the kernels pass np.bool_(True) instead. Every module of numba
+    kernels is checked; planted calls are found."""
+    import importlib
+
+    import numba
+
+    found, scanned = [], set()
+    for path in sorted(PACKAGE.rglob("*.py")):
+        if not re.search(r"^@(numba\.)?(n?jit|inline)\b", path.read_text(), re.M):  # no kernel here
+            continue
+        scanned.add(path.name)
+        module = importlib.import_module(".".join(path.relative_to(PACKAGE.parent).with_suffix("").parts))
+        kernels = {  # an inlined kernel is compiled into its caller, literals and all
+            k
+            for k, v in vars(module).items()
+            if isinstance(v, numba.core.registry.CPUDispatcher) and v.targetoptions.get("inline") != "always"
+        }
+        found += _literal_flags(path, kernels)
+    assert found == [] and {"local_search.py", "moves.py", "tour.py", "neighbour_search.py"} <= scanned
+    probe = tmp_path / "probe.py"
+    probe.write_text(
+        "@jit\ndef f(P):\n    g(P, 0.5, True)\n    g(P, x=-1)\n    g(P, np.bool_(True))\n\n"
+        "def python(P):\n    g(P, True)\n"
+    )
+    assert _literal_flags(probe, {"g"}) == ["probe.py:3 g(True)", "probe.py:4 g(-1)"]
 
 
 def _function(name: str, lines: int, indent: str = "") -> str:

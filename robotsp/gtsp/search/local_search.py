@@ -102,7 +102,7 @@ def descend(P, S, W, Q, D, fs, counters, mask, eps, check):
         local_search(P, S, W, Q, fs, counters, mask, eps, check)
         if counters[Count.ERROR]:
             return
-        if not cluster_opt(P, S, Q, D, fs, counters, eps, check, False):
+        if not cluster_opt(P, S, Q, D, fs, counters, eps, check, np.bool_(False)):
             return
 
 
@@ -155,7 +155,7 @@ def double_bridge(P, S, W, Q, fs, rs, counters, check):
         f_link(W, a, c1)
         f_link(W, cL, b1)
         f_link(W, bL, d)
-        delta = evaluate(P, S, W, False, 0.0, counters)
+        delta = evaluate(P, S, W, np.bool_(False), 0.0, counters)
         if not delta < np.inf:
             continue
         rotate(S, i + 1, j, k)
@@ -195,7 +195,7 @@ def mode_kick(P, S, Q, D, fs, rs, counters, span_max, check):
                     arg = j
             hold[y] = arg
             prev = y
-    ok = cluster_opt(P, S, Q, D, fs, counters, 0.0, check, True)
+    ok = cluster_opt(P, S, Q, D, fs, counters, 0.0, check, np.bool_(True))
     for q in range(1, n1):
         hold[tour[q]] = -1
     if ok:

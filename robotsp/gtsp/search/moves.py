@@ -265,7 +265,7 @@ def evaluate(P, S, W, use_lb, eps, counters):
 def evaluate_move(P, S, W, eps, counters):
     """``evaluate`` of a local-search move (lower bound on, counted as one evaluation)."""
     counters[Count.EVALS] += 1
-    return evaluate(P, S, W, True, eps, counters)
+    return evaluate(P, S, W, np.bool_(True), eps, counters)
 
 
 @jit

@@ -18,6 +18,8 @@ from ...tsp.tour_kernels import queue_pop, queue_push, reverse_range
 
 jit = numba.njit(cache=True, nogil=True)
 inline = numba.njit(cache=True, nogil=True, inline="always")
+# A constant flag (True) is typed as a literal, and the callee compiled once per value: the kernels pass
+# np.bool_(True) instead, a run-time bool (tests/test_structure.py holds them to it).
 
 
 class PoolView(NamedTuple):
@@ -153,10 +155,12 @@ def set_tour(P, S, fs, ids):
 
 @jit
 def copy_state(src, dst):
-    dst.tour[:] = src.tour
-    dst.pos[:] = src.pos
-    dst.cfg[:] = src.cfg
-    dst.leg[:] = src.leg
+    for i in range(len(src.tour)):  # loops, not slice assignment: numba compiles these in a fraction
+        dst.tour[i] = src.tour[i]
+        dst.pos[i] = src.pos[i]
+        dst.cfg[i] = src.cfg[i]
+    for i in range(len(src.leg)):
+        dst.leg[i] = src.leg[i]
 
 
 @jit
