@@ -129,5 +129,6 @@ def _level(problem, Q, angle, A, C, ok, cost, worker):
 
 
 def _path_cost(problem: Problem, Q: np.ndarray, cost: CostFn) -> float:
+    """The cost of home -> Q[0] -> ... -> home."""
     stops = [problem.home, *Q, problem.home]
     return float(sum(cost(x[None], y[None])[0, 0] for x, y in zip(stops[:-1], stops[1:])))
