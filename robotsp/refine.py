@@ -12,7 +12,7 @@ import numpy as np
 
 from .layers import BATCH_CANDIDATES, candidates
 from .problem import Problem
-from .sequence import CostFn, shortest_layered_path
+from .sequence import CostFn, closed_path_cost, shortest_layered_path
 from .validate import integer
 
 #: the first level spaces its angles a FIRST_SPLIT-th of the step apart, FIRST_SIDE of them either side of
@@ -58,7 +58,7 @@ def refine(
     L = problem.layers
     at = L.offsets[rows] + choice
     Q, angle = L.configs[at], L.angle[at]
-    start = _path_cost(problem, Q, cost)
+    start = closed_path_cost(problem.home, Q, cost)
     best, checks = start, 0
     free = problem.tasks.orientations is None and len(rows) > 0
     if free:
@@ -126,9 +126,3 @@ def _level(problem, Q, angle, A, C, ok, cost, worker):
             return flat[picked], flat_angle[picked], path.cost, checks
         j = picked[hit] - hit - 1  # their index among the candidates (t, a)
         ok[t[j], a[j]] = False
-
-
-def _path_cost(problem: Problem, Q: np.ndarray, cost: CostFn) -> float:
-    """The cost of home -> Q[0] -> ... -> home."""
-    stops = [problem.home, *Q, problem.home]
-    return float(sum(cost(x[None], y[None])[0, 0] for x, y in zip(stops[:-1], stops[1:])))

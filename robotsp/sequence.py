@@ -15,6 +15,14 @@ CostFn = Callable[[np.ndarray, np.ndarray], np.ndarray]
 Overrides = tuple[np.ndarray, np.ndarray, np.ndarray]
 
 
+def closed_path_cost(home: np.ndarray, Q: np.ndarray, cost: CostFn) -> float:
+    """The cost of home -> Q[0] -> ... -> Q[-1] -> home, one ``cost`` call per leg."""
+    home = np.asarray(home, float).reshape(1, -1)
+    P = np.vstack([home, np.asarray(Q, float).reshape(-1, home.shape[1]), home])
+    legs = (np.asarray(cost(P[k : k + 1], P[k + 1 : k + 2]), float)[0, 0] for k in range(len(P) - 1))
+    return float(sum(legs))
+
+
 class BlockedError(InputError):
     """No finite-cost path reaches a layer (``layer`` = n for the end): every edge into it is blocked."""
 

@@ -13,7 +13,7 @@ import numpy as np
 from ... import validate
 from ...errors import InputError, SolverError
 from ...kernel_lock import compiling
-from ...sequence import check_layers, shortest_layered_path
+from ...sequence import check_layers, closed_path_cost, shortest_layered_path
 from .local_search import cluster_opt, descend, local_search, mode_kick, new_dp, rand, rounds, settle
 from .moves import ALL_MOVES, GAIN, Move, new_work
 from .pool import CostFn, Pool, check_symmetric, neighbour_pairs
@@ -304,11 +304,7 @@ def _warm_up() -> float:
 
 def tour_cost(layers: Sequence[np.ndarray], home: np.ndarray, cost: CostFn, order, choice) -> float:
     """Closed-tour cost home -> layers[order[0]][choice[0]] -> ... -> home, one ``cost`` call per leg."""
-    home = np.asarray(home, float).reshape(1, -1)
-    Q = np.vstack([home] + [np.asarray(layers[t], float)[c][None] for t, c in zip(order, choice)] + [home])
-    return float(
-        sum(np.asarray(cost(Q[k : k + 1], Q[k + 1 : k + 2]), float)[0, 0] for k in range(len(Q) - 1))
-    )
+    return closed_path_cost(home, [np.asarray(layers[t], float)[c] for t, c in zip(order, choice)], cost)
 
 
 def improve(
