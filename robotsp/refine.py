@@ -115,7 +115,7 @@ def _level(problem, Q, angle, A, C, ok, cost, worker):
         flat_angle = np.empty(offsets[-1])
         firsts = offsets[:-1]
         flat[firsts], flat_angle[firsts] = Q, angle
-        rest = np.setdiff1d(np.arange(offsets[-1]), firsts, assume_unique=True)
+        rest = np.arange(len(t)) + t + 1  # candidate j sits after its target's current one and those before
         flat[rest], flat_angle[rest] = C[t, a], A[t, a]
         path = shortest_layered_path(np.split(flat, offsets[1:-1]), problem.home, problem.home, cost)
         picked = firsts + path.choice
@@ -124,5 +124,5 @@ def _level(problem, Q, angle, A, C, ok, cost, worker):
         hit = new[worker.in_collision_once_per_pose(flat[picked[new]])] if len(new) else new
         if not len(hit):
             return flat[picked], flat_angle[picked], path.cost, checks
-        j = picked[hit] - hit - 1  # their index among the candidates (t, a)
+        j = picked[hit] - hit - 1  # their index among the candidates (t, a): ``rest`` inverted
         ok[t[j], a[j]] = False
