@@ -67,18 +67,23 @@ lock:
 	  $(if $(UPGRADE),--upgrade) -q -o $(LOCK)
 	$(PY) tools/lock_versions.py $(LOCK) environment.md
 
-# numba's kernels compiled into their cache (about 40 s when they are not: RoboTSP+'s beside Step 1's and
-# pyright), lint, format and types first: else the test processes starting before they are cached wait for
-# the one compiling them (robotsp.kernel_lock). Then the tests on every core (pytest-xdist; worksteal
-# keeps both cores busy to the end). pytest exits 5 when it collects no test: that is a failure of the suite,
-# reported as such
+# Lint and format first (seconds). Then Step 1's numba kernels into their cache (a few seconds; nearly every
+# test needs them), and the tests on every core (pytest-xdist; worksteal keeps both cores busy to the end)
+# while RoboTSP+'s kernels compile (about 25 s when they are not cached) and pyright runs beside them: a test
+# process wanting RoboTSP+'s kernels before they are cached waits for the one compiling them
+# (robotsp.kernel_lock). pyright's report follows the tests'; any of the three failing fails the target.
+# pytest exits 5 when it collects no test: that is a failure of the suite, reported as such.
+# PYTHONDONTWRITEBYTECODE is cleared for these processes: else each of the suite's Python processes
+# (test workers, CLI runs, notebook kernels) compiles robotsp's sources and re-writes the tests' asserts anew
+test: export PYTHONDONTWRITEBYTECODE =
 test: $(STAMP)
-	@$(PY) -m robotsp.kernels gtsp & g=$$!; $(PY) -m robotsp.kernels tsp & k=$$!; $(VENV)/bin/pyright; t=$$?; \
-	  wait $$k || t=1; wait $$g || t=1; exit $$t
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
-	$(PY) -m pytest -q -n auto --dist worksteal; rc=$$?; \
-	  if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; fi; exit $$rc
+	@log=$$(mktemp -d); $(PY) -m robotsp.kernels gtsp > $$log/gtsp 2>&1 & g=$$!; \
+	  $(VENV)/bin/pyright > $$log/pyright 2>&1 & p=$$!; \
+	  $(PY) -m robotsp.kernels tsp && $(PY) -m pytest -q -n auto --dist worksteal; rc=$$?; \
+	  if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; fi; \
+	  wait $$g || rc=1; cat $$log/gtsp; wait $$p || rc=1; cat $$log/pyright; rm -rf $$log; exit $$rc
 
 # pyright (basic) on the files [tool.pyright] lists in pyproject.toml
 .PHONY: typecheck

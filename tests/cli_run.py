@@ -6,6 +6,7 @@ interpreter shows them. ``run_cli_process``: the same in a new interpreter, for 
 from __future__ import annotations
 
 import io
+import os
 import subprocess
 import sys
 import warnings
@@ -35,7 +36,19 @@ def run_cli(*args: str) -> Completed:
     return Completed(code, out.getvalue(), err.getvalue())
 
 
-def run_cli_process(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
+def pinned_to(cores: set[int] | None):
+    """A ``preexec_fn`` that keeps a new process on ``cores`` (Linux), or None for no restriction."""
+    return None if cores is None else (lambda: os.sched_setaffinity(0, cores))
+
+
+def run_cli_process(
+    *args: str, env: dict | None = None, cores: set[int] | None = None
+) -> subprocess.CompletedProcess:
+    """As ``run_cli``, in a new interpreter (on ``cores`` only, if given)."""
     return subprocess.run(
-        [sys.executable, "-m", "robotsp.cli", *map(str, args)], capture_output=True, text=True, env=env
+        [sys.executable, "-m", "robotsp.cli", *map(str, args)],
+        capture_output=True,
+        text=True,
+        env=env,
+        preexec_fn=pinned_to(cores),
     )

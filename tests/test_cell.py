@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import trimesh
 import yaml
-from cli_run import run_cli, run_cli_process
+from cli_run import pinned_to, run_cli, run_cli_process
 from scipy.spatial.transform import Rotation
 
 from robotsp import make_problem, solve, viz
@@ -493,26 +493,27 @@ def test_viewer_shows_the_cell(tmp_path, panel):
 
 
 # --------------------------------------------------------------------------- a pipe rack
-def _solve_files(tmp_path, cell, tasks) -> tuple[dict, bytes]:
-    """robotsp solve in a fresh process: its JSON without the CPU times, and its trajectory file's bytes."""
+def _solve_files(tmp_path, cell, tasks, cores=None) -> tuple[dict, bytes]:
+    """robotsp solve in a fresh process (on ``cores`` only, if given): its JSON without the CPU times, and its
+    trajectory file's bytes."""
     out, traj = tmp_path / "s.json", tmp_path / "t.csv"
     args = ["solve", "--cell", str(cell), "--tasks", str(tasks), "--skip-unreachable", "--out", str(out),
             "--trajectory", str(traj)]  # fmt: skip
-    r = run_cli_process(*args)
+    r = run_cli_process(*args, cores=cores)
     assert r.returncode == 0, r.stderr
     d = json.loads(out.read_text())
     d.pop("cpu_time"), d.pop("stage_cpu_time")
     return d, traj.read_bytes()
 
 
-def test_pipe_rack_end_to_end_and_the_same_with_every_core_busy(tmp_path):
+def test_pipe_rack_end_to_end_and_the_same_at_half_speed(tmp_path):
     """A pipe rack (three long cylinders, a ring of 12 targets on each, approached along the inward normal)
     runs end to end with --skip-unreachable: every reachable target planned and visited, the unreachable
     listed, legs that need RRT-Connect among them, and robotsp check passes (its clearance of 5 mm keeps
-    motions off the pipes). Solved again in a fresh process with a busy loop on every core: byte-identical
-    trajectory file and identical solution JSON but for the CPU times (the planner's budget counts
-    iterations, not seconds). The full rack (15 rings, 540 targets) and its CPU time are the bench's (python
-    -m robotsp.bench cell)."""
+    motions off the pipes). Solved again in a fresh process sharing one core with a busy loop, so that it runs
+    at half speed on any machine: byte-identical trajectory file and identical solution JSON but for the CPU
+    times (the planner's budget counts iterations, not seconds). The full rack (15 rings, 540 targets) and
+    its CPU time are the bench's (python -m robotsp.bench cell)."""
     import os
 
     cell, tasks = pipe_rack(tmp_path, rings=1)
@@ -535,12 +536,12 @@ def test_pipe_rack_end_to_end_and_the_same_with_every_core_busy(tmp_path):
     assert "verdict: PASS" in r.stdout and f"{len(d['order'])} of {len(d['order'])}" in r.stdout
     clearance = float(re.search(r"worst clearance to obstacles: ([0-9.]+) mm", r.stdout).group(1))
     assert clearance >= 4.9
-    spin = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(os.cpu_count() or 2)]
+    core = {min(os.sched_getaffinity(0))}
+    spin = subprocess.Popen([sys.executable, "-c", "while True: pass"], preexec_fn=pinned_to(core))
     try:
-        busy = _solve_files(tmp_path / "busy", cell, tasks)
+        busy = _solve_files(tmp_path / "busy", cell, tasks, core)
     finally:
-        for p in spin:
-            p.kill()
-            p.wait()
+        spin.kill()
+        spin.wait()
     assert idle[0] == busy[0]
     assert idle[1] == busy[1]

@@ -341,13 +341,17 @@ def test_the_stated_run_times_match_the_committed_full_run():
 
 
 def test_make_test_compiles_the_numba_kernels_before_the_tests():
-    """`make test` compiles numba's kernels (python -m robotsp.kernels gtsp, and tsp, beside pyright) before
-    pytest starts its workers; each family's cache files are then next to its sources (Step 1's tour search,
-    RoboTSP+'s search); an unknown family is one line and exit 1."""
+    """`make test` compiles Step 1's numba kernels (python -m robotsp.kernels tsp) before pytest starts its
+    workers, and starts RoboTSP+'s (gtsp) beside them, in the background (a worker needing them first waits
+    on their lock); each family's cache files are then next to its sources (Step 1's tour search, RoboTSP+'s
+    search); an unknown family is one line and exit 1."""
     makefile = (REPO_ROOT / "Makefile").read_text()
     recipe = makefile.split("\ntest: $(STAMP)\n", 1)[1].split("\n\n", 1)[0]
-    for family in ("gtsp", "tsp"):
-        assert recipe.index(f"-m robotsp.kernels {family}") < recipe.index("-m pytest")
+    assert "-m robotsp.kernels tsp && $(PY) -m pytest" in recipe
+    gtsp = recipe.index("-m robotsp.kernels gtsp")
+    assert gtsp < recipe.index("-m pytest") and recipe[gtsp:].split("\n", 1)[0].rstrip(" \\;").endswith(
+        "g=$$!"
+    )
     for family, folder in (("tsp", "robotsp/tsp"), ("gtsp", "robotsp/gtsp/search")):
         r = subprocess.run([sys.executable, "-m", "robotsp.kernels", family], capture_output=True, text=True,
                            cwd=REPO_ROOT)  # fmt: skip
