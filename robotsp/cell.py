@@ -259,25 +259,33 @@ def _root_links(urdf: Path) -> tuple[str, ...]:
     return tuple(f.name for f in model.frames if f.parentJoint == 0 and f.type == pin.FrameType.BODY)
 
 
-class _Loader(yaml.SafeLoader):
-    """YAML that refuses duplicate keys, aliases (``*name``: no alias bomb can expand) and nesting deeper
-    than MAX_DEPTH, and reads 1e-3 as a number (as YAML 1.2 does)."""
+#: libyaml's parser where PyYAML was built with it (several times faster), else PyYAML's own
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
-    def compose_node(self, parent, index):
-        if self.check_event(yaml.AliasEvent):
-            event = self.peek_event()
+
+def _refuse_aliases_and_depth(text: str) -> None:
+    """Raise a ComposerError at the first alias (``*name``: no alias bomb can expand) or node nested deeper
+    than MAX_DEPTH, scanning the parser's events before any node is built (the parser keeps its own stack,
+    so even 50,000 levels cost no recursion)."""
+    depth = 0
+    for event in yaml.parse(text, Loader=_SafeLoader):
+        if isinstance(event, yaml.AliasEvent):
             raise yaml.composer.ComposerError(
                 None, None, "aliases (*name) are not allowed in a cell file", event.start_mark
             )
-        self._depth = getattr(self, "_depth", 0) + 1
-        try:
-            if self._depth > MAX_DEPTH:
-                raise yaml.composer.ComposerError(
-                    None, None, f"nested deeper than {MAX_DEPTH} levels", self.peek_event().start_mark
-                )
-            return super().compose_node(parent, index)
-        finally:
-            self._depth -= 1
+        if isinstance(event, (yaml.ScalarEvent, yaml.CollectionStartEvent)) and depth + 1 > MAX_DEPTH:
+            raise yaml.composer.ComposerError(
+                None, None, f"nested deeper than {MAX_DEPTH} levels", event.start_mark
+            )
+        if isinstance(event, yaml.CollectionStartEvent):
+            depth += 1
+        elif isinstance(event, yaml.CollectionEndEvent):
+            depth -= 1
+
+
+class _Loader(_SafeLoader):
+    """YAML that refuses duplicate keys and reads 1e-3 as a number (as YAML 1.2 does); aliases and nesting
+    deeper than MAX_DEPTH are refused before it runs (``_refuse_aliases_and_depth``)."""
 
     def construct_mapping(self, node, deep=False):
         seen = set()
@@ -309,6 +317,7 @@ _Loader.add_implicit_resolver(
 def _yaml(path: Path) -> dict:
     text = read_text(path, "cell file")
     try:
+        _refuse_aliases_and_depth(text)
         data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
     except RecursionError:
         raise InputError(f"{path}: not valid YAML: nested too deeply") from None
@@ -316,6 +325,8 @@ def _yaml(path: Path) -> dict:
         mark = getattr(e, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
         problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+        if problem == "exceeded maximum nesting depth":  # libyaml's own limit (1,000) met before ours
+            problem = f"nested deeper than {MAX_DEPTH} levels"
         raise InputError(f"{path}: not valid YAML{where}: {problem}") from None
     if not isinstance(data, dict):
         raise InputError(f"{path}: a cell is a mapping of keys ({', '.join(_TOP_KEYS)}), got {_kind(data)}")

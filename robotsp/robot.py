@@ -7,7 +7,6 @@ import sys
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
-import coal
 import numpy as np
 import pinocchio as pin
 
@@ -33,9 +32,8 @@ from .robot_registry import (
     urdf_description,
 )
 from .shapes import Shape
+from .urdf import mesh_loader
 from .validate import joint_vector, number
-
-_VISUAL_MESHES = coal.CachedMeshLoader()  # visual meshes (e.g. COLLADA) are slow to parse: once per process
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,7 +92,7 @@ class Robot:
             xml,
             pin.GeometryType.VISUAL,
             package_dirs=desc.package_dirs,
-            mesh_loader=_VISUAL_MESHES,
+            mesh_loader=mesh_loader(),
         )
         for g in [g.name for g in vmodel.geometryObjects if removed_geometry(g.name, desc)]:
             vmodel.removeGeometryObject(g)

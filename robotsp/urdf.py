@@ -18,6 +18,7 @@ import re
 import tempfile
 import xml.etree.ElementTree as ET
 from contextlib import contextmanager
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -303,6 +304,15 @@ def _reason(error: Exception, chatter: list[str]) -> str:
     return shown(said[0] if said else (str(error).splitlines() or [type(error).__name__])[0])[1:-1]
 
 
+@cache
+def mesh_loader():
+    """coal's mesh loader that keeps what it read (per file and scale) for the process: a robot loaded again
+    (each cell, test, sweep case) does not parse its collision or visual meshes again (COLLADA is slow)."""
+    import coal
+
+    return coal.CachedMeshLoader()
+
+
 def load_urdf(
     urdf,
     *,
@@ -326,7 +336,11 @@ def load_urdf(
                 None
                 if geometry is None
                 else pin.buildGeomFromUrdfString(
-                    model, xml, geometry, package_dirs=[str(d) for d in package_dirs]
+                    model,
+                    xml,
+                    geometry,
+                    package_dirs=[str(d) for d in package_dirs],
+                    mesh_loader=mesh_loader(),
                 )
             )
     except (ValueError, RuntimeError) as e:

@@ -43,6 +43,7 @@ BOMB = (
         ("robot: ur5\nstandoff: " + BOMB + "\n", "aliases"),
         ("name: &n x\nrobot: *n\n", "aliases"),
         ("robot: ur5\nobstacles: " + "[" * 50_000 + "]" * 50_000 + "\n", "nested"),
+        ("robot: ur5\nobstacles: " + "[" * 30 + "]" * 30 + "\n", "line 2: nested deeper than 20 levels"),
         ("robot: ur5\nstandoff: 1" + "0" * 25 + "\n", "standoff: 1000000000"),
         ("robot: ur5\nobstacles:\n  - {box: [1, 1, 1], xyz: [1e16, 0, 0]}\n", "obstacles[0].xyz[0]"),
         ("robot: ur5\nobstacles:\n  - {box: [1e7, 1, 1]}\n", "beyond"),
@@ -51,8 +52,8 @@ BOMB = (
     ],
 )
 def test_hostile_cell_files_end_in_one_line(tmp_path, capsys, body, needle):
-    """Alias bombs and aliases at all, nesting 50,000 deep, integers of hundreds of digits, coordinates of
-    1e16 m and sizes of 1e7 m: exit 2 with one short line naming the key."""
+    """Alias bombs and aliases at all, nesting 30 and 50,000 deep, integers of hundreds of digits,
+    coordinates of 1e16 m and sizes of 1e7 m: exit 2 with one short line naming the key."""
     code = main(["tsp", "--cell", _cell(tmp_path, body), "--first", "2"])
     one_line(code, capsys.readouterr().err, needle, EXIT_BAD_INPUT)
 
