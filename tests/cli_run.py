@@ -7,8 +7,11 @@ from __future__ import annotations
 
 import io
 import os
+import signal
 import subprocess
 import sys
+import threading
+import time
 import warnings
 from contextlib import redirect_stderr, redirect_stdout
 from dataclasses import dataclass
@@ -36,19 +39,42 @@ def run_cli(*args: str) -> Completed:
     return Completed(code, out.getvalue(), err.getvalue())
 
 
-def pinned_to(cores: set[int] | None):
-    """A ``preexec_fn`` that keeps a new process on ``cores`` (Linux), or None for no restriction."""
-    return None if cores is None else (lambda: os.sched_setaffinity(0, cores))
-
-
-def run_cli_process(
-    *args: str, env: dict | None = None, cores: set[int] | None = None
-) -> subprocess.CompletedProcess:
-    """As ``run_cli``, in a new interpreter (on ``cores`` only, if given)."""
+def run_cli_process(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
+    """As ``run_cli``, in a new interpreter."""
     return subprocess.run(
-        [sys.executable, "-m", "robotsp.cli", *map(str, args)],
-        capture_output=True,
-        text=True,
-        env=env,
-        preexec_fn=pinned_to(cores),
+        [sys.executable, "-m", "robotsp.cli", *map(str, args)], capture_output=True, text=True, env=env
     )
+
+
+def start_cli_process(*args: str) -> subprocess.Popen:
+    """As ``run_cli_process``, started and left running (``communicate()`` for its output)."""
+    return subprocess.Popen(
+        [sys.executable, "-m", "robotsp.cli", *map(str, args)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def at_half_speed(process: subprocess.Popen, period: float = 0.01) -> threading.Thread:
+    """Keep ``process`` stopped every other ``period`` seconds until it ends, as a machine busy with another
+    job would, so that it takes twice the wall-clock time for its work, on any machine, with no core spent
+    on it (Linux: signals go through a pidfd, so they reach this process and no other). Join the returned
+    thread after the process ends."""
+    pidfd = os.pidfd_open(process.pid)
+
+    def duty():
+        try:
+            while process.poll() is None:
+                signal.pidfd_send_signal(pidfd, signal.SIGSTOP)
+                time.sleep(period)
+                signal.pidfd_send_signal(pidfd, signal.SIGCONT)
+                time.sleep(period)
+        except ProcessLookupError:  # it ended and was reaped between two signals
+            pass
+        finally:
+            os.close(pidfd)
+
+    thread = threading.Thread(target=duty, daemon=True)
+    thread.start()
+    return thread

@@ -4,15 +4,13 @@ cell-file fault in one line, the viewer, and a pipe rack end to end."""
 
 import json
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import trimesh
 import yaml
-from cli_run import pinned_to, run_cli, run_cli_process
+from cli_run import at_half_speed, run_cli, run_cli_process, start_cli_process
 from scipy.spatial.transform import Rotation
 
 from robotsp import make_problem, solve, viz
@@ -493,29 +491,34 @@ def test_viewer_shows_the_cell(tmp_path, panel):
 
 
 # --------------------------------------------------------------------------- a pipe rack
-def _solve_files(tmp_path, cell, tasks, cores=None) -> tuple[dict, bytes]:
-    """robotsp solve in a fresh process (on ``cores`` only, if given): its JSON without the CPU times, and its
-    trajectory file's bytes."""
-    out, traj = tmp_path / "s.json", tmp_path / "t.csv"
-    args = ["solve", "--cell", str(cell), "--tasks", str(tasks), "--skip-unreachable", "--out", str(out),
-            "--trajectory", str(traj)]  # fmt: skip
-    r = run_cli_process(*args, cores=cores)
-    assert r.returncode == 0, r.stderr
-    d = json.loads(out.read_text())
+def _solve(tmp_path, cell, tasks, *, half_speed: bool = False):
+    """robotsp solve started in a fresh process (kept at half speed if asked); ``_solved`` collects it."""
+    args = ["solve", "--cell", str(cell), "--tasks", str(tasks), "--skip-unreachable", "--out",
+            str(tmp_path / "s.json"), "--trajectory", str(tmp_path / "t.csv")]  # fmt: skip
+    process = start_cli_process(*args)
+    return process, at_half_speed(process) if half_speed else None, tmp_path
+
+
+def _solved(started) -> tuple[dict, bytes]:
+    """The solve's JSON without the CPU times, and its trajectory file's bytes."""
+    process, slowed, tmp_path = started
+    _, err = process.communicate()
+    if slowed is not None:
+        slowed.join()
+    assert process.returncode == 0, err
+    d = json.loads((tmp_path / "s.json").read_text())
     d.pop("cpu_time"), d.pop("stage_cpu_time")
-    return d, traj.read_bytes()
+    return d, (tmp_path / "t.csv").read_bytes()
 
 
 def test_pipe_rack_end_to_end_and_the_same_at_half_speed(tmp_path):
     """A pipe rack (three long cylinders, a ring of 12 targets on each, approached along the inward normal)
     runs end to end with --skip-unreachable: every reachable target planned and visited, the unreachable
     listed, legs that need RRT-Connect among them, and robotsp check passes (its clearance of 5 mm keeps
-    motions off the pipes). Solved again in a fresh process sharing one core with a busy loop, so that it runs
-    at half speed on any machine: byte-identical trajectory file and identical solution JSON but for the CPU
-    times (the planner's budget counts iterations, not seconds). The full rack (15 rings, 540 targets) and
+    motions off the pipes). Solved at the same time in a second process kept at half speed (stopped every
+    other 10 ms, as on a busy machine): byte-identical trajectory file and identical solution JSON but for the
+    CPU times (the planner's budget counts iterations, not seconds). The full rack (15 rings, 540 targets) and
     its CPU time are the bench's (python -m robotsp.bench cell)."""
-    import os
-
     cell, tasks = pipe_rack(tmp_path, rings=1)
     t = load_tasks(tasks)
     assert len(t) == 3 * 12
@@ -523,8 +526,11 @@ def test_pipe_rack_end_to_end_and_the_same_at_half_speed(tmp_path):
     radial = t.positions[:, [0, 2]] - centre[np.argmin(np.linalg.norm(t.positions[:, None, [0, 2]] - centre,
                                                                       axis=2), axis=1)]  # fmt: skip
     assert np.allclose(-t.directions[:, [0, 2]], radial / np.linalg.norm(radial, axis=1, keepdims=True))
-    (tmp_path / "idle").mkdir(), (tmp_path / "busy").mkdir()
-    idle = _solve_files(tmp_path / "idle", cell, tasks)
+    (tmp_path / "idle").mkdir(), (tmp_path / "slow").mkdir()
+    started = _solve(tmp_path / "idle", cell, tasks), _solve(tmp_path / "slow", cell, tasks, half_speed=True)
+    idle, slow = map(_solved, started)
+    assert idle[0] == slow[0]
+    assert idle[1] == slow[1]
     d = idle[0]
     assert d["status"] == "complete" and len(d["order"]) >= 10 and d["skipped"]
     assert sorted(d["order"] + d["skipped"]) == list(range(len(t)))
@@ -536,12 +542,3 @@ def test_pipe_rack_end_to_end_and_the_same_at_half_speed(tmp_path):
     assert "verdict: PASS" in r.stdout and f"{len(d['order'])} of {len(d['order'])}" in r.stdout
     clearance = float(re.search(r"worst clearance to obstacles: ([0-9.]+) mm", r.stdout).group(1))
     assert clearance >= 4.9
-    core = {min(os.sched_getaffinity(0))}
-    spin = subprocess.Popen([sys.executable, "-c", "while True: pass"], preexec_fn=pinned_to(core))
-    try:
-        busy = _solve_files(tmp_path / "busy", cell, tasks, core)
-    finally:
-        spin.kill()
-        spin.wait()
-    assert idle[0] == busy[0]
-    assert idle[1] == busy[1]
