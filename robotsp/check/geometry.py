@@ -154,8 +154,14 @@ def mesh_parts(path: Path, scale, leaf: int = LEAF_TRIANGLES) -> tuple[np.ndarra
     """(centres, half extents), each (K, 3), of boxes in the mesh's frame that together bound every
     triangle of an exact mesh: its triangles bisected to short edges, then split at the median centroid
     along the longest side until a leaf holds at most ``leaf``. A distance to the mesh's triangles is at
-    least the distance to the nearest box, a far tighter bound than one box around a large mesh."""
-    V, F = _trimesh(Path(path).resolve())
+    least the distance to the nearest box, a far tighter bound than one box around a large mesh. Computed
+    once per mesh (as its file is read once) and scale; the arrays are read-only."""
+    return _mesh_parts(Path(path).resolve(), tuple(float(x) for x in np.ravel(scale)), int(leaf))
+
+
+@cache
+def _mesh_parts(path: Path, scale: tuple, leaf: int) -> tuple[np.ndarray, np.ndarray]:
+    V, F = _trimesh(path)
     V = V * np.asarray(scale, float)
     T = _bisected(V[F], LEAF_EDGE * float(np.ptp(V, axis=0).max()))
     lo, hi, mid = T.min(axis=1), T.max(axis=1), T.mean(axis=1)
@@ -170,8 +176,9 @@ def mesh_parts(path: Path, scale, leaf: int = LEAF_TRIANGLES) -> tuple[np.ndarra
         order = np.argsort(mid[idx, axis], kind="stable")
         half = len(idx) // 2
         todo += [idx[order[:half]], idx[order[half:]]]
-    c, h = zip(*boxes)
-    return np.array(c), np.array(h)
+    c, h = map(np.array, zip(*boxes))
+    c.setflags(write=False), h.setflags(write=False)
+    return c, h
 
 
 def _primitive(kind: str, size) -> tuple:
