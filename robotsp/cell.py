@@ -318,7 +318,7 @@ def _yaml(path: Path) -> dict:
     text = read_text(path, "cell file")
     try:
         _refuse_aliases_and_depth(text)
-        data = yaml.load(text, Loader=_Loader)  # a SafeLoader subclass
+        data = yaml.load(text, Loader=_Loader)  # a (C)SafeLoader subclass
     except RecursionError:
         raise InputError(f"{path}: not valid YAML: nested too deeply") from None
     except yaml.YAMLError as e:

@@ -27,6 +27,7 @@ from meshcat.animation import Animation, AnimationClip, AnimationTrack
 from .errors import InputError, RobotspError
 from .meshcat_offline import offline_visualizer
 from .robot_model import OBSTACLE_PREFIX, TOOL_PREFIX, body_name
+from .shapes import mesh_arrays
 from .transforms import translation
 
 ROBOT_COLOR = 0xFF7F0E  # the arm: a saturated orange found nowhere else in the scene (for screenshot tests)
@@ -197,7 +198,7 @@ def meshcat_object(geometry: pin.GeometryObject):
         if isinstance(shape, coal.ShapeBase):
             obj = loadPrimitive(geometry)
         elif isinstance(shape, coal.BVHModelBase) and shape.num_vertices > 0:
-            obj = loadMesh(shape)
+            obj = _mesh_from_its_file(geometry) or loadMesh(shape)
         else:
             obj = None
     if obj is None:
@@ -207,6 +208,19 @@ def meshcat_object(geometry: pin.GeometryObject):
             stacklevel=2,
         )
     return obj
+
+
+def _mesh_from_its_file(geometry: pin.GeometryObject) -> mg.TriangularMeshGeometry | None:
+    """The meshcat mesh of a BVH built from its mesh file (a link's, read by ``shapes.mesh_arrays``), from
+    those arrays: what Pinocchio's ``loadMesh`` draws, without its loop over every triangle. None when the
+    BVH's vertices are not the file's (a piece of a split mesh, a mesh built otherwise)."""
+    shape = geometry.geometry
+    if not geometry.meshPath or not Path(geometry.meshPath).is_file():
+        return None
+    vertices, faces = mesh_arrays(geometry.meshPath, np.asarray(geometry.meshScale))
+    if len(faces) != shape.num_tris or len(faces) == 0 or not np.array_equal(vertices, shape.vertices()):
+        return None
+    return mg.TriangularMeshGeometry(vertices.astype(np.float32), np.asarray(faces, dtype=int))
 
 
 def _set_object(node, obj, material) -> None:

@@ -399,6 +399,29 @@ def test_tool_shapes_and_mesh_obstacles_are_drawn_from_their_coal_geometries(tas
             assert P[:, 2].min() == pytest.approx(-shape.halfLength - shape.radius, abs=1e-6)
 
 
+@pytest.mark.parametrize("name", ["ur5", "panda", "denso_vs060_openrave"])
+def test_meshes_drawn_from_their_files_are_pinocchio_s(name):
+    """Every mesh of the arm's collision and visual models (and the tool's) is drawn with the vertices and
+    triangles Pinocchio's loadMesh reads from its coal BVH, most of them from the mesh's file arrays."""
+    from pinocchio.visualize.meshcat_visualizer import loadMesh
+
+    robot = load_robot(name)
+    meshes = [
+        g
+        for model in (robot.collision_model, robot.visual_model)
+        for g in model.geometryObjects
+        if isinstance(g.geometry, coal.BVHModelBase) and g.geometry.num_vertices > 0
+    ]
+    from_files = [g for g in meshes if viz._mesh_from_its_file(g) is not None]
+    assert len(from_files) >= len(meshes) / 2
+    for g in meshes:
+        ours, theirs = viz.meshcat_object(g), loadMesh(g.geometry)
+        assert ours.vertices.dtype == theirs.vertices.dtype and ours.faces.dtype == theirs.faces.dtype
+        assert np.array_equal(ours.vertices, theirs.vertices) and np.array_equal(ours.faces, theirs.faces), (
+            g.name
+        )
+
+
 def test_the_drill_is_drawn_along_its_axis(robot6, tasks6):
     """The drill's cylinders (meshcat cylinders run along y, coal's along z) end up with their rims on the
     coal cylinders: every rim point is a radius off the axis and half a length along it."""
