@@ -1,13 +1,16 @@
 """Shared fixtures, built once per test process (each pytest-xdist worker builds its own): the Airbus panel,
 the UR5 with drill in its scene, its π/4 configuration layers, the 50- and 245-hole problems on it, and a
-headless Chromium for the browser tests; and ``shared``, for a value computed once per run across workers."""
+headless Chromium for the browser tests; ``shared``, for a value computed once per run across workers, and
+``tiny_notebook``, a notebook's tiny run shared so."""
 
 import fcntl
 import os
 import pickle
+from pathlib import Path
 
 import numpy as np
 import pytest
+from notebook_run import tiny_run
 
 from robotsp.layers import compute_layers
 from robotsp.problem import make_problem
@@ -55,19 +58,36 @@ def chromium():
 
 
 @pytest.fixture(scope="session")
-def shared(tmp_path_factory):
+def run_dir(tmp_path_factory) -> Path:
+    """The run's temporary folder, the same for every pytest-xdist worker of the run."""
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+
+
+@pytest.fixture(scope="session")
+def shared(run_dir):
     """``shared(name, fn)``: fn() computed once for the whole run, whichever pytest-xdist worker asks first
     (under a file lock, pickled into the run's temporary folder, which every worker of the run shares); the
     other workers read it back instead of computing it again."""
-    base = tmp_path_factory.getbasetemp()
-    root = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
 
     def compute(name: str, fn):
-        path = root / f"shared-{name}.pkl"
-        with open(root / f"shared-{name}.lock", "w") as lock:
+        path = run_dir / f"shared-{name}.pkl"
+        with open(run_dir / f"shared-{name}.lock", "w") as lock:
             fcntl.flock(lock, fcntl.LOCK_EX)
             if not path.exists():
                 path.write_bytes(pickle.dumps(fn()))
             return pickle.loads(path.read_bytes())
 
     return compute
+
+
+@pytest.fixture(scope="session")
+def tiny_notebook(shared, run_dir):
+    """``tiny_notebook(name)``: the notebook run once for the whole run with its tiny parameters (a
+    ``notebook_run.TinyRun``), its results and figures in the run's temporary folder; the notebook tests
+    check the run, the sweep tests read its result tables."""
+
+    def run(name: str):
+        return shared(f"notebook-{name}", lambda: tiny_run(name, run_dir / f"notebook-{name}"))
+
+    return run

@@ -1,10 +1,10 @@
 """Experiment sweeps at small sizes: the contract's columns, shared subsets, gaps, parallel and dask runs
-giving
-the same rows as a serial run, CSV round trips, and bad arguments refused before any work."""
+giving the same rows as a serial run, CSV round trips, and bad arguments refused before any work."""
 
 import numpy as np
 import pandas as pd
 import pytest
+from notebook_run import tiny
 
 from robotsp import experiments as ex
 from robotsp import results
@@ -55,22 +55,30 @@ DETERMINISTIC = {
 }
 
 
-# each sweep runs once per test run, however many workers run this module's tests
+def _notebook_table(tiny_notebook, notebook: str, table: str, **same) -> pd.DataFrame:
+    """The sweep's table as the notebook's tiny run wrote it (the notebook makes the same call, at these
+    SIZES, ROBOT and ``same`` arguments: checked here, so the two cannot drift apart)."""
+    params = tiny(notebook)
+    assert tuple(params["sizes"]) == SIZES and params.get("robot", ROBOT) == ROBOT, notebook
+    assert all(tuple(params[k]) == v for k, v in same.items()), notebook
+    return results.load_results(table, tiny_notebook(notebook).results)
+
+
+# each sweep runs once per test run, however many workers run this module's tests (the first three in the
+# notebooks' tiny runs, which test_notebooks checks too)
 @pytest.fixture(scope="module")
-def tsp(shared):
-    return shared("tsp", lambda: ex.tsp_benchmark(SIZES, progress=False))
+def tsp(tiny_notebook):
+    return _notebook_table(tiny_notebook, "01_tsp_solvers", "tsp_solvers")
 
 
 @pytest.fixture(scope="module")
-def metrics(shared):
-    return shared("metrics", lambda: ex.metric_benchmark(SIZES, robot=ROBOT, progress=False))
+def metrics(tiny_notebook):
+    return _notebook_table(tiny_notebook, "02_metrics", "metrics")
 
 
 @pytest.fixture(scope="module")
-def discretization(shared):
-    return shared(
-        "discretization", lambda: ex.discretization_benchmark(SIZES, (1, 4), robot=ROBOT, progress=False)
-    )
+def discretization(tiny_notebook):
+    return _notebook_table(tiny_notebook, "03_discretization", "discretization", divisors=(1, 4))
 
 
 @pytest.fixture(scope="module")

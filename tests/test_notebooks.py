@@ -2,22 +2,17 @@
 parameters (notebooks/params/tiny/) into a temporary directory, producing its CSV and figure files."""
 
 import hashlib
-import time
-from pathlib import Path
 
 import nbformat
 import pandas as pd
 import pytest
 import yaml
+from notebook_run import NB_DIR, REPO_ROOT, execute, tiny
 
 from robotsp import provenance
-from robotsp.paths import project_root
 
 papermill = pytest.importorskip("papermill")
 
-REPO_ROOT = project_root(Path(__file__).parent)
-NB_DIR = REPO_ROOT / "notebooks"
-TINY = NB_DIR / "params" / "tiny"
 # notebook -> (results it writes: name -> columns that must be there, figure stems, table stems)
 PAPER_NOTEBOOKS = {
     "01_tsp_solvers": (
@@ -84,23 +79,6 @@ FILLED = {
 }
 
 
-def _tiny(name: str) -> dict:
-    path = TINY / f"{name}.yaml"
-    return yaml.safe_load(path.read_text()) if path.is_file() else {}
-
-
-def _execute(name: str, out: Path, **parameters) -> nbformat.NotebookNode:
-    papermill.execute_notebook(
-        str(NB_DIR / f"{name}.ipynb"),
-        str(out / f"{name}.ipynb"),
-        kernel_name="python3",
-        parameters={**_tiny(name), **parameters},
-        cwd=str(REPO_ROOT),
-        progress_bar=False,
-    )
-    return nbformat.read(out / f"{name}.ipynb", as_version=4)
-
-
 def test_every_notebook_is_committed_clean_with_a_parameters_cell():
     """Every notebook in notebooks/ has one cell tagged `parameters`, no outputs and no execution counts,
     and runs on the python3 kernel."""
@@ -131,16 +109,14 @@ def test_parameter_files_only_name_parameters_the_notebook_has():
 
 
 @pytest.mark.parametrize("name", list(PAPER_NOTEBOOKS))
-def test_paper_notebook_runs_and_writes_its_results_and_figures(name, tmp_path):
+def test_paper_notebook_runs_and_writes_its_results_and_figures(name, tiny_notebook):
     """With tiny parameters the notebook writes <results_dir>/<name>.csv with the expected columns and
     non-empty data, each with a sidecar naming the notebook, the injected parameters (not the defaults), a
     wall time within the run and the CSV's hash; <figures_dir>/<name>*.pdf and .png (non-empty), and its
-    LaTeX tables."""
-    results, figures = tmp_path / "results", tmp_path / "figures"
-    t0 = time.monotonic()
-    _execute(name, tmp_path, results_dir=str(results), figures_dir=str(figures))
-    elapsed = time.monotonic() - t0
-    injected = {**_tiny(name), "results_dir": str(results), "figures_dir": str(figures)}
+    LaTeX tables. (The run is shared with the sweep tests that read its tables: test_experiments.)"""
+    run = tiny_notebook(name)
+    results, figures, elapsed = run.results, run.figures, run.elapsed
+    injected = {**tiny(name), "results_dir": str(results), "figures_dir": str(figures)}
     csvs, stems, tables = PAPER_NOTEBOOKS[name]
     for result, columns in csvs.items():
         df = pd.read_csv(results / f"{result}.csv")
@@ -167,7 +143,7 @@ def test_paper_notebook_runs_and_writes_its_results_and_figures(name, tmp_path):
 def test_demo_notebook_runs_headless(tmp_path):
     """00_demo (the Meshcat demo) runs with its viewer off on a few holes and writes its static page."""
     page = tmp_path / "demo.html"
-    _execute("00_demo", tmp_path, viewer=False, html_path=str(page))
+    execute("00_demo", tmp_path, viewer=False, html_path=str(page))
     assert page.is_file() and page.stat().st_size > 1000
 
 
@@ -182,7 +158,7 @@ def test_redraw_from_saved_results_without_solving(tmp_path):
         shutil.copy(REPO_ROOT / "data" / "results" / f"tsp_solvers.{ext}", results)
     csv = results / "tsp_solvers.csv"
     before = csv.read_bytes()
-    nb = _execute(
+    nb = execute(
         "01_tsp_solvers", tmp_path, run=False, results_dir=str(results), figures_dir=str(figures), sizes=[3]
     )  # would change the CSV if it solved
     assert csv.read_bytes() == before
