@@ -233,14 +233,18 @@ def test_lkh_is_deterministic_for_a_seed():
     assert np.array_equal(a.order, b.order) and np.array_equal(a.choice, b.choice)
 
 
-@pytest.mark.parametrize("method", ["gtsp_lkh", "gtsp_pyvrp", "robotsp_plus"])
-def test_anytime_curve_improves_to_the_answer(method, panel, ur5):
+# time limits (s): LKH ends its runs by itself (in about 1 s here, its child process's start-up included);
+# the others search until the limit, their last improvement coming within 0.05 s on these 12 targets
+@pytest.mark.parametrize(
+    "method, time_limit", [("gtsp_lkh", 3.0), ("gtsp_pyvrp", 1.0), ("robotsp_plus", 1.0)]
+)
+def test_anytime_curve_improves_to_the_answer(method, time_limit, panel, ur5):
     """A method's anytime record has increasing times and decreasing costs, and ends at the cost of the
     tour it returns (to the solvers' integer rounding)."""
     from robotsp import make_problem, solve
 
     tasks = panel.sample(12, seed=1)
-    sol = solve(tasks, problem=make_problem(tasks, ur5), method=method, time_limit=3.0)
+    sol = solve(tasks, problem=make_problem(tasks, ur5), method=method, time_limit=time_limit)
     t, c = np.array(sol.info["anytime"]).T
     assert (np.diff(t) >= 0).all() and (np.diff(c) < 0).all()
     assert c[-1] == pytest.approx(sol.cspace_cost, rel=1e-4)

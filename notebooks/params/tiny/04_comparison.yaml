@@ -8,4 +8,4 @@ lkh_trials: [20]
 pyvrp_iterations: [200]
 n_jobs: 1
 anytime_sizes: [8]
-anytime_time_limit: 1.0
+anytime_time_limit: 0.5
