@@ -340,7 +340,7 @@ def test_the_stated_run_times_match_the_committed_full_run():
         assert wall <= 1.5 * stated[name] + 30 and stated[name] <= 1.5 * wall + 30, (name, stated[name], wall)
 
 
-def test_make_test_compiles_the_numba_kernels_before_the_tests():
+def test_make_test_compiles_the_numba_kernels_for_the_tests():
     """`make test` compiles Step 1's numba kernels (python -m robotsp.kernels tsp) before pytest starts its
     workers, and starts RoboTSP+'s (gtsp) beside them, in the background (a worker needing them first waits
     on their lock); each family's cache files are then next to its sources (Step 1's tour search, RoboTSP+'s
