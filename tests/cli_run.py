@@ -39,21 +39,18 @@ def run_cli(*args: str) -> Completed:
     return Completed(code, out.getvalue(), err.getvalue())
 
 
+def _command(args) -> list[str]:
+    return [sys.executable, "-m", "robotsp.cli", *map(str, args)]
+
+
 def run_cli_process(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
     """As ``run_cli``, in a new interpreter."""
-    return subprocess.run(
-        [sys.executable, "-m", "robotsp.cli", *map(str, args)], capture_output=True, text=True, env=env
-    )
+    return subprocess.run(_command(args), capture_output=True, text=True, env=env)
 
 
 def start_cli_process(*args: str) -> subprocess.Popen:
     """As ``run_cli_process``, started and left running (``communicate()`` for its output)."""
-    return subprocess.Popen(
-        [sys.executable, "-m", "robotsp.cli", *map(str, args)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    return subprocess.Popen(_command(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def at_half_speed(process: subprocess.Popen, period: float = 0.01) -> threading.Thread:
