@@ -9,7 +9,7 @@ from scipy.spatial.distance import cdist
 from robotsp.errors import InputError
 from robotsp.grid import grid_shape, grid_tasks
 from robotsp.tasks import airbus_panel
-from robotsp.tsp import distance_matrix, solve_tsp
+from robotsp.tsp import distance_matrix, neighbour_search, solve_tsp
 from robotsp.tsp.lkh import lkh_points_tour as lkh_tour
 from robotsp.tsp.neighbour_search import (
     improve_tour,
@@ -210,6 +210,21 @@ def test_kicks_are_reproducible_and_never_lengthen():
     b = improve_tour(p, plain, kicks=2000, seed=4)
     assert a.tolist() == b.tolist()
     assert tour_length(p, a) < tour_length(p, plain) - 1e-6  # 2,000 kicks on 500 random points do help
+
+
+def test_read_only_points_run_the_kernels_compiled_for_writable_ones():
+    """A frozen task set's read-only positions give the same tours as a writable copy, through the same
+    compiled kernels: one signature each, not a second compile per array type."""
+    p = _points(60, 3)
+    frozen = p.copy()
+    frozen.setflags(write=False)
+    assert solve_tour(frozen, kicks=20).tolist() == solve_tour(p, kicks=20).tolist()
+    starts = [0, 5]
+    assert (
+        repeated_nearest_neighbour(frozen, starts).tolist() == repeated_nearest_neighbour(p, starts).tolist()
+    )
+    kernels = [neighbour_search._nn_walk, neighbour_search._search, neighbour_search._kicks]
+    assert {k.__name__: len(k.signatures) for k in kernels} == {k.__name__: 1 for k in kernels}
 
 
 def test_tiny_instances_agree_with_brute_force():

@@ -34,6 +34,13 @@ def _tolerance(p: np.ndarray) -> float:
     return _TOL * max(1.0, float(np.ptp(p, axis=0).max()) if len(p) > 1 else 1.0)
 
 
+def _kernel_points(points) -> np.ndarray:
+    """``validate.points``, writable: the kernels are compiled for one array type, and a read-only array (a
+    frozen ``Tasks``' positions) would compile each of them a second time."""
+    p = validate.points(points)
+    return p if p.flags.writeable else p.copy()
+
+
 def tour_length(points, tour) -> float:
     """Length of the closed tour over ``points`` (the last node returns to the first)."""
     p = validate.points(points)
@@ -175,7 +182,7 @@ def nearest_neighbour_tour(
     """The nearest-neighbour tour from ``start``: each step goes to the closest unvisited point (ties: lower
     index), found in the candidate lists or, when they are used up, by a scan of the unvisited points (fewer
     than ``scan_below`` left) or a k-d tree over them."""
-    p = validate.points(points)
+    p = _kernel_points(points)
     start = validate.index(start, "start node", len(p))
     scan_below = validate.integer(scan_below, "scan_below", low=0)
     if len(p) == 1:
@@ -197,7 +204,7 @@ def repeated_nearest_neighbour(
 
     ``starts`` defaults to every node when there are at most ``max_starts`` of them, else ``max_starts``
     nodes drawn at random (seeded); ``max_starts=None`` always tries every node."""
-    p = validate.points(points)
+    p = _kernel_points(points)
     n = len(p)
     if starts is None:
         if max_starts is not None:
@@ -447,7 +454,7 @@ def improve_tour(
     ``kicks`` > 0 first runs that many iterated-local-search kicks (a random local double bridge of segments
     of up to ``max_segment`` nodes, kept only if the re-optimised tour is shorter; seeded by ``seed``). The
     result begins with ``tour[0]``."""
-    p = validate.points(points)
+    p = _kernel_points(points)
     n = len(p)
     t = validate.permutation(tour, "tour", n)
     kicks = validate.integer(kicks, "kicks", low=0)
@@ -512,7 +519,7 @@ def solve_tour(
 ) -> np.ndarray:
     """A short closed tour from ``start``: the nearest-neighbour tour, then ``improve_tour`` (``kicks``
     defaults to one per point). Memory and time grow about linearly with the number of points."""
-    p = validate.points(points)
+    p = _kernel_points(points)
     n = len(p)
     start = validate.index(start, "start node", n)
     if n <= 3:
