@@ -8,41 +8,49 @@ import os
 import pickle
 from pathlib import Path
 
-import numpy as np
 import pytest
-from notebook_run import tiny_run
 
-from robotsp.layers import compute_layers
-from robotsp.problem import make_problem
-from robotsp.robot import load_robot
-from robotsp.scene import default_scene
-from robotsp.tasks import airbus_panel
+# robotsp is imported inside the fixtures: pytest-xdist's controller loads this file before it starts the
+# workers, and needs none of it
 
 
 @pytest.fixture(scope="session")
 def panel():
+    from robotsp.tasks import airbus_panel
+
     return airbus_panel()
 
 
 @pytest.fixture(scope="session")
 def ur5(panel):
+    from robotsp.robot import load_robot
+    from robotsp.scene import default_scene
+
     return load_robot("ur5", default_scene(panel))
 
 
 @pytest.fixture(scope="session")
 def layers(panel, ur5):
+    import numpy as np
+
+    from robotsp.layers import compute_layers
+
     return compute_layers(panel, ur5, np.pi / 4)
 
 
 @pytest.fixture(scope="session")
 def problem50(panel, ur5):
     """A 50-hole instance (a random subset drawn with seed 0) on the UR5 at π/4."""
+    from robotsp.problem import make_problem
+
     return make_problem(panel.sample(50, seed=0), ur5)
 
 
 @pytest.fixture(scope="session")
 def problem245(panel, ur5):
     """Every panel hole on the UR5 at π/4."""
+    from robotsp.problem import make_problem
+
     return make_problem(panel, ur5)
 
 
@@ -86,6 +94,8 @@ def tiny_notebook(shared, run_dir):
     """``tiny_notebook(name)``: the notebook run once for the whole run with its tiny parameters (a
     ``notebook_run.TinyRun``), its results and figures in the run's temporary folder; the notebook tests
     check the run, the sweep tests read its result tables."""
+
+    from notebook_run import tiny_run
 
     def run(name: str):
         return shared(f"notebook-{name}", lambda: tiny_run(name, run_dir / f"notebook-{name}"))

@@ -6,11 +6,14 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import nbformat
 import yaml
 
 from robotsp.paths import project_root
+
+if TYPE_CHECKING:
+    import nbformat
 
 REPO_ROOT = project_root(Path(__file__).parent)
 NB_DIR = REPO_ROOT / "notebooks"
@@ -25,6 +28,7 @@ def tiny(name: str) -> dict:
 
 def execute(name: str, out: Path, **parameters) -> nbformat.NotebookNode:
     """Run notebook ``name`` with its tiny parameters and ``parameters`` into <out>/<name>.ipynb; the run."""
+    import nbformat
     import papermill
 
     papermill.execute_notebook(
