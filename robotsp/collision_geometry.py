@@ -6,11 +6,10 @@ a few hundred hull points is about two orders of magnitude faster than BVH mesh-
 from __future__ import annotations
 
 import coal
-import numpy as np
 import pinocchio as pin
 
 from .errors import InputError
-from .shapes import bvh_model, mesh_arrays
+from .shapes import mesh_bvh
 
 
 def meshes_from_files(geometry_model: pin.GeometryModel) -> pin.GeometryModel:
@@ -21,7 +20,7 @@ def meshes_from_files(geometry_model: pin.GeometryModel) -> pin.GeometryModel:
     out = geometry_model.copy()
     for g in out.geometryObjects:
         if isinstance(g.geometry, coal.BVHModelBase) and g.meshPath:
-            g.geometry = bvh_model(*mesh_arrays(g.meshPath, np.asarray(g.meshScale)))
+            g.geometry = mesh_bvh(g.meshPath, g.meshScale)
     return out
 
 

@@ -105,8 +105,7 @@ class Shape:
         one ``coal_geometry``."""
         if self.kind is not ShapeKind.MESH or not self.exact:
             return (self.coal_geometry(),)
-        vertices, faces = mesh_arrays(self.mesh, self.scale)
-        return tuple(bvh_model(v, f) for v, f in mesh_pieces(vertices, faces, MAX_PIECE_TRIANGLES))
+        return _mesh_piece_bvhs(Path(self.mesh).resolve(), tuple(self.scale), MAX_PIECE_TRIANGLES)
 
     def to_dict(self) -> dict:
         d = {"name": self.name, "kind": self.kind.value, "size": list(self.size), "pose": self.pose.tolist()}
@@ -203,6 +202,22 @@ def mesh_arrays(path, scale=(1.0, 1.0, 1.0)) -> tuple[np.ndarray, np.ndarray]:
     content (robotsp's cache folder, ``robotsp.paths.cache_root``)."""
     vertices, faces = _mesh(Path(path).resolve())
     return vertices * np.asarray(scale, dtype=float), faces
+
+
+def mesh_bvh(path, scale=(1.0, 1.0, 1.0)) -> coal.BVHModelOBBRSS:
+    """The coal BVH of a mesh file (``mesh_arrays``), built once per process and file and shared by every
+    model that collides it: coal's queries only read a BVH, and building one costs milliseconds per link."""
+    return _mesh_bvh(Path(path).resolve(), tuple(float(s) for s in np.asarray(scale, dtype=float)))
+
+
+@cache
+def _mesh_bvh(path: Path, scale: tuple[float, ...]) -> coal.BVHModelOBBRSS:
+    return bvh_model(*mesh_arrays(path, scale))
+
+
+@cache
+def _mesh_piece_bvhs(path: Path, scale: tuple[float, ...], max_triangles: int) -> tuple:
+    return tuple(bvh_model(v, f) for v, f in mesh_pieces(*mesh_arrays(path, scale), max_triangles))
 
 
 def mesh_pieces(vertices: np.ndarray, faces: np.ndarray, max_triangles: int = MAX_PIECE_TRIANGLES) -> list:

@@ -273,3 +273,24 @@ def test_a_cell_loads_without_trimesh_once_its_meshes_are_cached(tmp_path):
                                       check=True).stdout) for _ in range(2)]  # fmt: skip
     assert runs[0][0] and not runs[1][0]
     assert runs[0][1] == runs[1][1] > 10_000
+
+
+def test_arms_from_the_same_files_share_their_meshes_and_collide_alike():
+    """Two loads of the default cell's arm in one process collide the same BVH objects, built once per mesh
+    file and scale, and a third arm on other meshes gets its own; the two give the same collisions."""
+    from robotsp.cell import default_cell, load_cell
+
+    a = default_cell().robot
+    b = load_cell(default_cell().path).robot
+    assert a is not b
+    c = load_robot("ur5")
+
+    def meshes(robot):
+        return {g.meshPath: g.geometry for g in robot.collision_model.geometryObjects if g.meshPath}
+
+    ma, mb = meshes(a), meshes(b)
+    assert len(ma) == 10 and ma.keys() == mb.keys() and all(ma[k] is mb[k] for k in ma)
+    assert not {id(g) for g in ma.values()} & {id(g) for g in meshes(c).values()}
+    Q = np.random.default_rng(3).uniform(a.lower, a.upper, (200, a.dof))
+    hits = a.worker().in_collision(Q)
+    assert 0 < hits.sum() < len(Q) and np.array_equal(hits, b.worker().in_collision(Q))
