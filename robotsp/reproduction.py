@@ -65,13 +65,19 @@ def load_ours(results_dir) -> Ours:
     )
 
 
-def _lookup(df: pd.DataFrame, key_col: str, key, n: int, col: str) -> float:
-    if df is None or not len(df) or col not in df:
-        return float("nan")
-    row = df[(df[key_col] == key) & (df["n"] == n)]
-    if not len(row):
+def _by_key(df: pd.DataFrame | None, key_col: str) -> dict:
+    """(key, n) -> the first row of ``df`` with them, as a dict: one pass, so each lookup is no scan."""
+    if df is None or not len(df):
+        return {}
+    first = df.drop_duplicates([key_col, "n"])
+    return dict(zip(zip(first[key_col], first["n"]), first.to_dict("records")))
+
+
+def _lookup(table: dict, key, n: int, col: str) -> float:
+    row = table.get((key, n))
+    if row is None or col not in row:
         return float("nan")  # not run
-    v = float(row[col].iloc[0])
+    v = float(row[col])
     return float("inf") if np.isnan(v) else v  # a run without a value failed (a leg, or the solver)
 
 
@@ -108,12 +114,15 @@ def _row(study, quantity, variant, n, theirs, ours, why_fn, note: str = "") -> d
 def rows(ours: Ours, why_fn=None) -> pd.DataFrame:
     """Every number of the paper's file with ours beside it (see COLUMNS)."""
     why_fn = why_fn or partial(explain, tables=ours)
+    tsp_solvers, metrics = _by_key(ours.tsp_solvers, "solver"), _by_key(ours.metrics, "metric")
+    discretization = _by_key(ours.discretization, "step_label")
+    comparison = _by_key(ours.comparison, "method")
     out = []
     tsp = paper.tsp_solvers()
     for r in tsp.itertuples():
         for q in ("cost", "cpu_time", "optimality_gap"):
             col = "gap" if q == "optimality_gap" else q
-            v = _lookup(ours.tsp_solvers, "solver", r.solver, r.n, col)
+            v = _lookup(tsp_solvers, r.solver, r.n, col)
             v = 100 * v if q == "optimality_gap" else v
             out.append(
                 _row("tsp", f"{q}:{r.solver}" if q == "cost" else q, r.solver, r.n, getattr(r, q), v, why_fn)
@@ -121,15 +130,15 @@ def rows(ours: Ours, why_fn=None) -> pd.DataFrame:
     for r in paper.metrics().itertuples():
         for q in ("cpu_time", "execution_time"):
             out.append(_row("metric", q, r.metric, r.n, getattr(r, q),
-                            _lookup(ours.metrics, "metric", r.metric, r.n, q), why_fn))  # fmt: skip
+                            _lookup(metrics, r.metric, r.n, q), why_fn))  # fmt: skip
     for r in paper.discretization().itertuples():
         for q in ("num_configurations", "cpu_time", "execution_time"):
-            v = _lookup(ours.discretization, "step_label", r.step_label, r.n, q)
+            v = _lookup(discretization, r.step_label, r.n, q)
             v = v + paper.HOME_NODES if q == "num_configurations" else v
             out.append(_row("discretization", q, r.step_label, r.n, float(getattr(r, q)), v, why_fn))
     for r in paper.comparison().itertuples():
         for q in ("cpu_time", "cspace_cost", "execution_time"):
-            v = _lookup(ours.comparison, "method", OUR_METHOD[r.method], r.n, q)
+            v = _lookup(comparison, OUR_METHOD[r.method], r.n, q)
             median = _seed_median(ours, r.n) if (r.method, q) == ("robotsp", "execution_time") else None
             v, note = median if median else (v, "")
             out.append(_row("comparison", q, r.method, r.n, getattr(r, q), v, why_fn, note))
