@@ -121,8 +121,8 @@ def test_default_cell_is_the_shipped_file_and_robot_options_swap_the_arm(tmp_pat
 def test_moved_cell_gives_the_same_joint_solution(tmp_path, panel):
     """The base, the obstacles and the targets all moved by one rigid transform (a turn and tilt, then a
     shift): the same layers; Step 1 the same tour length (a tour and its reverse tie, so float noise may
-    pick either); for one order, the same configurations and trajectory; the TCP poses move by the
-    transform, and the independent check passes in both cells."""
+    pick either); for one order, the same configurations and trajectory, RRT-Connect legs among them; the
+    TCP poses move by the transform, and the independent check passes in both cells."""
     T = np.eye(4)
     T[:3, :3] = Rotation.from_euler("xyz", [0.1, -0.2, 0.7]).as_matrix()
     T[:3, 3] = (1.0, -0.5, 0.3)
@@ -133,7 +133,7 @@ def test_moved_cell_gives_the_same_joint_solution(tmp_path, panel):
         for ob in spec["obstacles"]
     ]
     a, b = load_cell(write(tmp_path, spec, "a.yaml")), load_cell(write(tmp_path, moved, "b.yaml"))
-    tasks = panel.sample(6, seed=1)
+    tasks = panel.sample(4, seed=3)
     pa, pb = make_problem(tasks, a), make_problem(tasks.transformed(T), b)
     la, lb = pa.layers, pb.layers
     assert np.array_equal(la.offsets, lb.offsets) and np.allclose(la.configs, lb.configs, atol=1e-9)
@@ -146,6 +146,7 @@ def test_moved_cell_gives_the_same_joint_solution(tmp_path, panel):
         sols.append(execute(p.solution("robotsp", rows, best.choice, {}), p.robot, seed=0))
     sa, sb = sols
     assert sa.complete and sb.complete
+    assert {leg.kind.value for leg in sa.legs} == {"straight", "rrt_connect"}  # the planner too
     assert np.allclose(sa.configurations, sb.configurations, atol=1e-9)
     assert sb.execution_time == pytest.approx(sa.execution_time, rel=1e-9)
     assert np.allclose(sa.sample(0.01)[1], sb.sample(0.01)[1], atol=1e-9)
