@@ -157,9 +157,9 @@ def test_a_joint_past_its_limit_is_rejected(good, cell, model):
 
 
 # --------------------------------------------------------------------------- the collision model
-def _brute_force(model: FclModel, P: np.ndarray):
+def _brute_force(model: FclModel, P: np.ndarray, distance: bool = True):
     """Every checked pair at every sample, with plain fcl calls: (colliding (sample, pair) set, min distance
-    of robot or tool to an obstacle)."""
+    of robot or tool to an obstacle, or NaN without ``distance``)."""
     hits, best = set(), np.inf
     for n in range(len(P)):
         for k, (i, j) in enumerate(model.pairs):
@@ -168,9 +168,9 @@ def _brute_force(model: FclModel, P: np.ndarray):
                 body.obj.setTransform(fcl.Transform(pose[:3, :3], pose[:3, 3]))
             if fcl.collide(a.obj, b.obj, fcl.CollisionRequest(), fcl.CollisionResult()):
                 hits.add((n, k))
-            if a.frame < 0 or b.frame < 0:
+            if distance and (a.frame < 0 or b.frame < 0):
                 best = min(best, fcl.distance(a.obj, b.obj, fcl.DistanceRequest(), fcl.DistanceResult()))
-    return hits, max(best, 0.0)
+    return hits, max(best, 0.0) if distance else float("nan")
 
 
 def test_collisions_and_clearance_equal_brute_force(good, cell, model):
@@ -185,7 +185,7 @@ def test_collisions_and_clearance_equal_brute_force(good, cell, model):
     rng = np.random.default_rng(0)
     R = rng.uniform(cell.robot.lower, cell.robot.upper, (60, cell.robot.dof))
     P = model.poses(R)
-    hits, _ = _brute_force(model, P)
+    hits, _ = _brute_force(model, P, distance=False)
     assert hits and set(model.collisions(P)) == hits
     free = R[~cell.robot.worker().in_collision(R)]
     P = model.poses(free)
@@ -209,7 +209,7 @@ def test_turned_obstacles_give_the_brute_force_answers_too(cell):
     model = FclModel(cell.robot, turned)
     R = np.random.default_rng(1).uniform(cell.robot.lower, cell.robot.upper, (40, cell.robot.dof))
     P = model.poses(R)
-    hits, _ = _brute_force(model, P)
+    hits, _ = _brute_force(model, P, distance=False)
     assert hits and set(model.collisions(P)) == hits
     free = [n for n in range(len(P)) if not any(h[0] == n for h in hits)]
     hits, best = _brute_force(model, P[free])
