@@ -213,8 +213,8 @@ def test_kicks_are_reproducible_and_never_lengthen():
 
 
 def test_read_only_points_run_the_kernels_compiled_for_writable_ones():
-    """A frozen task set's read-only positions give the same tours as a writable copy, through the same
-    compiled kernels: one signature each, not a second compile per array type."""
+    """A frozen task set's read-only positions (and read-only candidate lists) give the same tours as writable
+    copies, through the same compiled kernels: one signature each, not a second compile per array type."""
     p = _points(60, 3)
     frozen = p.copy()
     frozen.setflags(write=False)
@@ -222,6 +222,14 @@ def test_read_only_points_run_the_kernels_compiled_for_writable_ones():
     starts = [0, 5]
     assert (
         repeated_nearest_neighbour(frozen, starts).tolist() == repeated_nearest_neighbour(p, starts).tolist()
+    )
+    nbr = neighbour_lists(p, 6)
+    frozen_nbr = nbr.copy()
+    frozen_nbr.setflags(write=False)
+    start = np.arange(60)
+    assert (
+        improve_tour(frozen, start, neighbours=frozen_nbr).tolist()
+        == improve_tour(p, start, neighbours=nbr).tolist()
     )
     kernels = [neighbour_search._nn_walk, neighbour_search._search, neighbour_search._kicks]
     assert {k.__name__: len(k.signatures) for k in kernels} == {k.__name__: 1 for k in kernels}

@@ -34,11 +34,15 @@ def _tolerance(p: np.ndarray) -> float:
     return _TOL * max(1.0, float(np.ptp(p, axis=0).max()) if len(p) > 1 else 1.0)
 
 
+def _writable(a: np.ndarray) -> np.ndarray:
+    """``a``, or a copy where it is read-only: the kernels are compiled for writable arrays, and a read-only
+    one (a frozen ``Tasks``' positions) would compile each of them a second time."""
+    return a if a.flags.writeable else a.copy()
+
+
 def _kernel_points(points) -> np.ndarray:
-    """``validate.points``, writable: the kernels are compiled for one array type, and a read-only array (a
-    frozen ``Tasks``' positions) would compile each of them a second time."""
-    p = validate.points(points)
-    return p if p.flags.writeable else p.copy()
+    """``validate.points``, as the kernels take them (``_writable``)."""
+    return _writable(validate.points(points))
 
 
 def tour_length(points, tour) -> float:
@@ -173,7 +177,7 @@ def _neighbours_for(p, k, neighbours):
     own = np.flatnonzero((nbr == np.arange(len(p))[:, None]).any(axis=1))
     if own.size:
         raise InputError(f"neighbours: row {own[0]} lists point {own[0]} itself")
-    return np.ascontiguousarray(nbr, dtype=np.int64)
+    return _writable(np.ascontiguousarray(nbr, dtype=np.int64))
 
 
 def nearest_neighbour_tour(
