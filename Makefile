@@ -6,6 +6,9 @@ PY     := $(VENV)/bin/python
 UV     := $(VENV)/bin/uv
 LOCK   := requirements.lock
 STAMP  := $(VENV)/.installed-stamp
+# Step 1's kernels compiled ahead of time (robotsp.tsp.ahead_of_time): a fresh process then need not start numba
+AOT    := robotsp/tsp/_neighbour_kernels_aot$(shell $(if $(wildcard $(PY)),$(PY),$(PYTHON)) -c 'import sysconfig; print(sysconfig.get_config_var("EXT_SUFFIX"))')
+READY  := $(STAMP) $(AOT)
 QUICK  ?=
 # ALLOW_DIRTY=1: let `make figures` overwrite the committed results from a tree with uncommitted changes
 ALLOW_DIRTY ?=
@@ -22,7 +25,7 @@ UV_VERSION     = $(shell sed -n 's/^uv==\([^ ]*\).*/\1/p' $(LOCK) 2>/dev/null)
 .PHONY: test bench figures lab lock clean install
 .DELETE_ON_ERROR:
 
-install: $(STAMP)
+install: $(READY)
 
 # uv (the version the lock pins, put into the venv by pip) installs the lock in seconds; pip is the fallback.
 # --no-deps: the lock already lists every package, transitive ones included, each with its hashes.
@@ -43,6 +46,9 @@ $(STAMP): pyproject.toml $(LOCK)
 	$(PY) -m ipykernel install --sys-prefix --name python3 >/dev/null
 	@$(MAKE) --no-print-directory git-filters
 	@touch $@
+
+$(AOT): $(STAMP) robotsp/tsp/neighbour_kernels.py robotsp/tsp/tour_kernels.py robotsp/tsp/ahead_of_time.py
+	$(PY) -m robotsp.tsp.ahead_of_time
 
 # notebooks stay output-free in git: the nbstripout clean filter of .gitattributes, set up in this checkout only
 # (skipped outside a git checkout); a work tree without .venv/bin/nbstripout passes notebooks through as they are.
@@ -76,7 +82,7 @@ lock:
 # PYTHONDONTWRITEBYTECODE is cleared for these processes: else each of the suite's Python processes
 # (test workers, CLI runs, notebook kernels) compiles robotsp's sources and re-writes the tests' asserts anew
 test: export PYTHONDONTWRITEBYTECODE =
-test: $(STAMP)
+test: $(READY)
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
 	@log=$$(mktemp -d); $(PY) -m robotsp.kernels gtsp > $$log/gtsp 2>&1 & g=$$!; \
@@ -90,12 +96,12 @@ test: $(STAMP)
 typecheck: $(STAMP)
 	$(VENV)/bin/pyright
 
-bench: $(STAMP)
+bench: $(READY)
 	$(PY) -m robotsp.bench
 
 # JupyterLab on notebooks/ with the project's kernel (python3 of .venv); stop it with Ctrl-C.
 # Jupyter refuses to run as root unless told (containers, CI machines)
-lab: $(STAMP)
+lab: $(READY)
 	$(VENV)/bin/jupyter lab --ServerApp.root_dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
 
 include notebooks/notebooks.mk

@@ -2,13 +2,13 @@
 # static Meshcat page and its screenshot (`make chromium` installs the browser it needs). `make figures QUICK=1`: small sizes (notebooks/params/quick/),
 # everything under build/quick/ so the committed full-size results and figures stay untouched.
 # One rule per notebook, so `make -j2 figures` runs independent notebooks side by side.
-# Included by the top-level Makefile, which defines PY, STAMP, QUICK and .DELETE_ON_ERROR.
+# Included by the top-level Makefile, which defines PY, STAMP, READY, QUICK and .DELETE_ON_ERROR.
 
 NB_DIR      := notebooks
 NB_NAMES    := 00_demo 01_tsp_solvers 02_metrics 03_discretization 04_comparison 05_illustrations 06_robots \
                07_reproduction
 NB_TIMEOUT  ?= 3600
-NB_DEPS     := $(wildcard robotsp/*.py robotsp/*/*.py) $(STAMP)
+NB_DEPS     := $(wildcard robotsp/*.py robotsp/*/*.py) $(READY)
 
 ifeq ($(QUICK),)
 NB_BUILD    := build

@@ -1,4 +1,4 @@
-"""The numba kernels (Step 1's tour search, RoboTSP+'s GTSP search) compiled ahead into numba's on-disk cache:
+"""The numba kernels (Step 1's tour search, RoboTSP+'s GTSP search) compiled into numba's on-disk cache:
 ``python -m robotsp.kernels [tsp|gtsp]``; ``make test`` runs both side by side before the tests."""
 
 from __future__ import annotations
@@ -11,8 +11,10 @@ import numpy as np
 
 def _tsp() -> None:
     from .tsp import solve_tsp
+    from .tsp.ahead_of_time import jit_kernels
 
-    solve_tsp(np.random.default_rng(0).random((20, 3)), solver="two_opt")
+    with jit_kernels():  # the compiled module, where built, would leave numba's cache as it is
+        solve_tsp(np.random.default_rng(0).random((20, 3)), solver="two_opt")
 
 
 def _gtsp() -> None:

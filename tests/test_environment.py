@@ -346,7 +346,7 @@ def test_make_test_compiles_the_numba_kernels_for_the_tests():
     on their lock); each family's cache files are then next to its sources (Step 1's tour search, RoboTSP+'s
     search); an unknown family is one line and exit 1."""
     makefile = (REPO_ROOT / "Makefile").read_text()
-    recipe = makefile.split("\ntest: $(STAMP)\n", 1)[1].split("\n\n", 1)[0]
+    recipe = makefile.split("\ntest: $(READY)\n", 1)[1].split("\n\n", 1)[0]
     assert "-m robotsp.kernels tsp && $(PY) -m pytest" in recipe
     gtsp = recipe.index("-m robotsp.kernels gtsp")
     assert gtsp < recipe.index("-m pytest") and recipe[gtsp:].split("\n", 1)[0].rstrip(" \\;").endswith(

@@ -155,7 +155,7 @@ def test_kernels_call_kernels_with_no_literal_flag(tmp_path):
             if isinstance(v, numba.core.registry.CPUDispatcher) and v.targetoptions.get("inline") != "always"
         }
         found += _literal_flags(path, kernels)
-    assert found == [] and {"local_search.py", "moves.py", "tour.py", "neighbour_search.py"} <= scanned
+    assert found == [] and {"local_search.py", "moves.py", "tour.py", "neighbour_kernels.py"} <= scanned
     probe = tmp_path / "probe.py"
     probe.write_text(
         "@jit\ndef f(P):\n    g(P, 0.5, True)\n    g(P, x=-1)\n    g(P, np.bool_(True))\n\n"

@@ -9,7 +9,8 @@ from scipy.spatial.distance import cdist
 from robotsp.errors import InputError
 from robotsp.grid import grid_shape, grid_tasks
 from robotsp.tasks import airbus_panel
-from robotsp.tsp import distance_matrix, neighbour_search, solve_tsp
+from robotsp.tsp import distance_matrix, neighbour_kernels, solve_tsp
+from robotsp.tsp.ahead_of_time import jit_kernels
 from robotsp.tsp.lkh import lkh_points_tour as lkh_tour
 from robotsp.tsp.neighbour_search import (
     improve_tour,
@@ -214,25 +215,26 @@ def test_kicks_are_reproducible_and_never_lengthen():
 
 def test_read_only_points_run_the_kernels_compiled_for_writable_ones():
     """A frozen task set's read-only positions (and read-only candidate lists) give the same tours as writable
-    copies, through the same compiled kernels: one signature each, not a second compile per array type."""
+    copies, through the same JIT kernels: one signature each, not a second compile per array type."""
     p = _points(60, 3)
     frozen = p.copy()
     frozen.setflags(write=False)
-    assert solve_tour(frozen, kicks=20).tolist() == solve_tour(p, kicks=20).tolist()
-    starts = [0, 5]
-    assert (
-        repeated_nearest_neighbour(frozen, starts).tolist() == repeated_nearest_neighbour(p, starts).tolist()
-    )
     nbr = neighbour_lists(p, 6)
     frozen_nbr = nbr.copy()
     frozen_nbr.setflags(write=False)
-    start = np.arange(60)
-    assert (
-        improve_tour(frozen, start, neighbours=frozen_nbr).tolist()
-        == improve_tour(p, start, neighbours=nbr).tolist()
-    )
-    kernels = [neighbour_search._nn_walk, neighbour_search._search, neighbour_search._kicks]
-    assert {k.__name__: len(k.signatures) for k in kernels} == {k.__name__: 1 for k in kernels}
+    start, starts = np.arange(60), [0, 5]
+    with jit_kernels():
+        assert solve_tour(frozen, kicks=20).tolist() == solve_tour(p, kicks=20).tolist()
+        assert (
+            repeated_nearest_neighbour(frozen, starts).tolist()
+            == repeated_nearest_neighbour(p, starts).tolist()
+        )
+        assert (
+            improve_tour(frozen, start, neighbours=frozen_nbr).tolist()
+            == improve_tour(p, start, neighbours=nbr).tolist()
+        )
+    jitted = [neighbour_kernels.nn_walk, neighbour_kernels.search, neighbour_kernels.kicks]
+    assert {k.__name__: len(k.signatures) for k in jitted} == {k.__name__: 1 for k in jitted}
 
 
 def test_tiny_instances_agree_with_brute_force():

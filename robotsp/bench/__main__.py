@@ -10,6 +10,7 @@ import time
 
 SECTIONS = (
     "pipeline",
+    "cold",
     "layers",
     "robots",
     "metrics",
