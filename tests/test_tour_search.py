@@ -1,6 +1,7 @@
 """Tests of the neighbour-list tour search (Step 1 at scale), LKH on coordinates, and the synthetic grid."""
 
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -173,6 +174,69 @@ def test_result_is_a_permutation_from_the_start(n):
     u = improve_tour(p, rnd, k=4)
     assert _is_permutation(u, n) and u[0] == rnd[0]
     assert tour_length(p, u) <= tour_length(p, rnd) + 1e-12
+
+
+def _dist(p, a, b):
+    s = 0.0
+    for x, y in zip(p[a].tolist(), p[b].tolist(), strict=True):
+        s += (x - y) * (x - y)
+    return math.sqrt(s)
+
+
+def _best_move_by_scan(p, nbr, tour, pos, a, seg_max, tol):
+    """The best candidate move of node ``a`` by evaluating every one of them, in the kernel's order and with
+    its arithmetic (so with its ties): (delta, kind, c, cn, i, length), as ``_best_move`` returns."""
+    n = len(tour)
+    pa = pos[a]
+    sa, pra = tour[(pa + 1) % n], tour[(pa - 1) % n]
+    best, move = -tol, (0, -1, -1, -1, 0)
+    for c in nbr[a]:
+        sc, prc = tour[(pos[c] + 1) % n], tour[(pos[c] - 1) % n]
+        for kind, x, xc, ok in ((1, sa, sc, c != sa and sc != a), (2, pra, prc, c != pra and prc != a)):
+            delta = _dist(p, a, c) + _dist(p, x, xc) - _dist(p, a, x) - _dist(p, c, xc)
+            if ok and delta < best:
+                best, move = delta, (kind, c, xc, -1, 0)
+    for length in range(1, min(seg_max, n - 3) + 1):
+        for side in range(2 if length > 1 else 1):
+            i = pa if side == 0 else (pa - length + 1) % n
+            j = (i + length - 1) % n
+            y = tour[j] if side == 0 else tour[i]
+            prev, nxt = tour[(i - 1) % n], tour[(j + 1) % n]
+            removal = _dist(p, prev, tour[i]) + _dist(p, tour[j], nxt) - _dist(p, prev, nxt)
+            for c in nbr[a]:
+                for cn in (tour[(pos[c] + 1) % n], tour[(pos[c] - 1) % n]):
+                    if (pos[c] - i) % n < length or (pos[cn] - i) % n < length:
+                        continue
+                    delta = _dist(p, a, c) + _dist(p, y, cn) - _dist(p, c, cn) - removal
+                    if delta < best:
+                        best, move = delta, (3, c, cn, i, length)
+    return (best, *move)
+
+
+@pytest.mark.parametrize("case", ["random", "ties", "dense"])
+def test_best_move_is_the_best_of_every_candidate(case):
+    """The kernel's best move of each node (which skips the moves a bound proves cannot beat the best so far)
+    is the one a scan of every candidate move picks, ties included, on random tours of random points, of
+    points on a coarse grid (many equal distances), and with every other point a candidate."""
+    rng = np.random.default_rng({"random": 1, "ties": 2, "dense": 3}[case])
+    p = (
+        rng.random((40, 3))
+        if case != "ties"
+        else np.round(rng.random((40, 2)) * 4) / 4 + 1e-3 * np.arange(40)[:, None] % 2
+    )
+    nbr = neighbour_lists(p, 39 if case == "dense" else 8)
+    settled = improve_tour(p, nearest_neighbour_tour(p, 0), neighbours=nbr)
+    tours = [rng.permutation(len(p)), nearest_neighbour_tour(p, 0)]
+    for _ in range(4):  # a local optimum with one segment reversed: small gains, close to each other
+        t, i, m = settled.copy(), int(rng.integers(0, len(p) - 5)), int(rng.integers(2, 5))
+        t[i : i + m] = t[i : i + m][::-1].copy()
+        tours.append(t)
+    for tour in tours:
+        pos = np.empty_like(tour)
+        pos[tour] = np.arange(len(p))
+        for a in range(len(p)):
+            got = neighbour_kernels._best_move(p, nbr, tour, pos, a, 3, 1e-12)
+            assert got == pytest.approx(_best_move_by_scan(p, nbr, tour, pos, a, 3, 1e-12), abs=0), (a, got)
 
 
 @pytest.mark.parametrize("case", ["random", "grid", "kicks", "duplicates"])

@@ -110,11 +110,13 @@ def _best_move(p, nbr, tour, pos, a, seg_max, tol):
         sc, prc = tour[(pc + 1) % n], tour[(pc - 1) % n]
         dac = _d(p, a, c)
         d_ac[jj], d_csc[jj], d_cprc[jj] = dac, _d(p, c, sc), _d(p, c, prc)
-        if c != sa and sc != a:
+        # each move's delta is (dac + d_new) - d_old1 - d_old2 with d_new >= 0, and rounding is monotone, so
+        # where (dac - d_old1) - d_old2 >= best so is the delta: the test skips d_new and nothing else
+        if c != sa and sc != a and dac - d_sa - d_csc[jj] < best:
             delta = dac + _d(p, sa, sc) - d_sa - d_csc[jj]
             if delta < best:
                 best, kind, bc, bcn = delta, 1, c, sc
-        if c != pra and prc != a:
+        if c != pra and prc != a and dac - d_pra - d_cprc[jj] < best:
             delta = dac + _d(p, pra, prc) - d_pra - d_cprc[jj]
             if delta < best:
                 best, kind, bc, bcn = delta, 2, c, prc
@@ -128,15 +130,19 @@ def _best_move(p, nbr, tour, pos, a, seg_max, tol):
             prev, nxt = tour[(i - 1) % n], tour[(j + 1) % n]
             removal = _d(p, prev, tour[i]) + _d(p, tour[j], nxt) - _d(p, prev, nxt)
             for jj in range(k):
+                if d_ac[jj] - max(d_csc[jj], d_cprc[jj]) - removal >= best:
+                    continue  # the bound above, for either tour neighbour of c
                 c = nbr[a, jj]
                 pc = pos[c]
                 if (pc - i) % n < length:
                     continue  # c inside the segment
                 for side_c in range(2):
+                    d_ccn = d_csc[jj] if side_c == 0 else d_cprc[jj]
+                    if d_ac[jj] - d_ccn - removal >= best:
+                        continue
                     cn = tour[(pc + 1) % n] if side_c == 0 else tour[(pc - 1) % n]
                     if (pos[cn] - i) % n < length:
                         continue
-                    d_ccn = d_csc[jj] if side_c == 0 else d_cprc[jj]
                     delta = d_ac[jj] + _d(p, y, cn) - d_ccn - removal
                     if delta < best:
                         best, kind, bc, bcn, bi, bl = delta, 3, c, cn, i, length
