@@ -61,11 +61,13 @@ def _lower_bound(case: str) -> float | None:
 
 
 def _compile() -> float:
-    """CPU seconds of the first call with the numba cache empty (the JIT compile of every kernel)."""
+    """CPU seconds of the first call on the JIT kernels with the numba cache empty (their compile)."""
     from ..tsp import neighbour_search as ts
+    from ..tsp.ahead_of_time import jit_kernels
 
     t0 = time.process_time()
-    ts.solve_tour(np.random.default_rng(0).random((20, 3)), 0)
+    with jit_kernels():
+        ts.solve_tour(np.random.default_rng(0).random((20, 3)), 0)
     return time.process_time() - t0
 
 
@@ -77,7 +79,7 @@ def _step1(case: str, solver: str) -> dict:
     p = _points(case)
     n = len(p)
     t0 = time.process_time()
-    ts.solve_tour(p[:20], 0)  # loads the numba kernels from their cache (compiles them if it is cold)
+    ts.solve_tour(p[:20], 0)  # loads the kernels (compiled ahead of time, else numba's, from its cache)
     load = time.process_time() - t0
     base = _peak_gb()
     phases = {}
@@ -130,17 +132,21 @@ def _panel_prefixes() -> list[str]:
     return lines
 
 
-def _pipeline(case: str) -> dict:
-    """IK + filtering, Step 1 (two_opt), Step 2 (DP) at π/4 on the default robot, as the CLI runs them."""
+#: the arms of the pipeline runs: the default (the link meshes the paper checked, exact) and DENSO's own URDF
+#: with convex hulls of its links (conservative, several times cheaper to check)
+PIPELINE_ROBOTS = ("denso_vs060_openrave", "denso_vs060")
+
+
+def _pipeline(case: str, robot_name: str) -> dict:
+    """IK + filtering, Step 1 (two_opt), Step 2 (DP) at π/4 on the named robot, as the CLI runs them."""
     from ..methods import solve
     from ..problem import make_problem
     from ..robot import load_robot
-    from ..robot_registry import DEFAULT_ROBOT
     from ..scene import default_scene
 
     tasks = _tasks(case)
-    robot = load_robot(DEFAULT_ROBOT, default_scene(tasks))
-    solve(tasks.first(20), robot)  # imports, numba kernels from their cache
+    robot = load_robot(robot_name, default_scene(tasks))
+    solve(tasks.first(20), robot)  # imports, and Step 1's kernels
     base = _peak_gb()
     t0 = time.process_time()
     problem = make_problem(tasks, robot, step_size=np.pi / 4, skip_unreachable=True)
@@ -217,7 +223,8 @@ def run(
         f"{'peak GB':>13}"
     )
     lines = [
-        f"numba JIT compile of the kernels, empty cache: {_cold_compile():.2f} s CPU (then cached)",
+        f"numba JIT compile of the kernels, empty cache: {_cold_compile():.2f} s CPU (then cached; Step 1"
+        " runs the kernels compiled ahead of time at install instead)",
         "Step 1 with the home node; gap = length / best LKH tour - 1; >bound = above the grid's lower",
         "bound; peak = process peak RSS (imports included, [after imports])",
         header,
@@ -235,25 +242,29 @@ def run(
             )
         phases = ", ".join(f"{k} {v:.3f} s" for k, v in res["two_opt"]["phases"].items())
         lines.append(
-            f"{'':<22} two_opt phases: {phases}; loading the cached kernels "
+            f"{'':<22} two_opt phases: {phases}; loading the kernels "
             f"{res['two_opt']['load']:.2f} s (not counted)"
         )
     lines += ["", "first n panel holes, no home node: the dense search of before vs the two_opt solver now"]
     lines += _fresh(_panel_prefixes)
     for case in pipelines:
-        r = _fresh(_pipeline, case)
-        ik = f"IK + filtering {r['ik']:.2f} s ({r['configs']} configurations, {r['kept']} of {r['n']} kept)"
-        steps = (
-            f"Step 1 {r['step1']:.2f} s ({r['length']:.4f} m), "
-            f"Step 2 {r['step2']:.2f} s (C-space cost {r['cost']:.2f})"
-        )
-        total = f"total {r['total']:.2f} s CPU, peak {r['peak']:.2f} GB [{r['base']:.2f} with the robot in]"
-        lines += [
-            "",
-            f"pipeline at {case}, π/4, default robot (goals: 10k <= 10 s, 1.5 GB; 100k <= 90 s, 6 GB):",
-            f"  {ik}, {steps}",
-            f"  {total}",
-        ]
+        for robot_name in PIPELINE_ROBOTS:
+            r = _fresh(_pipeline, case, robot_name)
+            kept = f"{r['configs']} configurations, {r['kept']} of {r['n']} kept"
+            ik = f"IK + filtering {r['ik']:.2f} s ({kept})"
+            steps = (
+                f"Step 1 {r['step1']:.2f} s ({r['length']:.4f} m), "
+                f"Step 2 {r['step2']:.2f} s (C-space cost {r['cost']:.2f})"
+            )
+            total = (
+                f"total {r['total']:.2f} s CPU, peak {r['peak']:.2f} GB [{r['base']:.2f} with the robot in]"
+            )
+            lines += [
+                "",
+                f"pipeline at {case}, π/4, {robot_name} (goals: 10k <= 10 s, 1.5 GB; 100k <= 90 s, 6 GB):",
+                f"  {ik}, {steps}",
+                f"  {total}",
+            ]
     for case in step3:
         r = _fresh(_step3, case)
         lines.append(
