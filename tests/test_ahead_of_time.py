@@ -3,6 +3,7 @@ sources, the same tours as numba's JIT kernels, and no numba in a process that o
 
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,7 +26,7 @@ def test_the_compiled_module_is_built_and_matches_its_sources():
     mod = compiled()
     assert mod is not None, f"{ahead_of_time.module_path()} is missing or stale: run `make install`"
     assert mod.source_tag() == ahead_of_time.source_tag()
-    assert kernels() is mod and mod.__file__ == str(ahead_of_time.module_path())
+    assert kernels() is mod and Path(mod.__file__).resolve() == ahead_of_time.module_path()
     assert set(ahead_of_time.SIGNATURES) <= set(dir(mod))
     with jit_kernels():
         assert kernels() is neighbour_kernels

@@ -17,6 +17,7 @@ import tempfile
 import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
+from functools import cache
 from pathlib import Path
 from types import ModuleType
 
@@ -40,9 +41,10 @@ SIGNATURES = {
 _jit_only = False
 
 
+@cache
 def source_tag() -> int:
     """A 62-bit hash of what the compiled module must match: the kernels' sources, the signatures, NumPy's
-    version (its C API) and Python's extension suffix."""
+    version (its C API) and Python's extension suffix (read once per process: every Step 1 call asks)."""
     h = hashlib.sha256()
     for name in _SOURCES:
         h.update((_HERE / name).read_bytes())
