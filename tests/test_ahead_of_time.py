@@ -23,13 +23,39 @@ from robotsp.tsp.neighbour_search import (
 def test_the_compiled_module_is_built_and_matches_its_sources():
     """`make install` built the module beside the kernels' sources, its stamp matches them, and Step 1 runs
     on it."""
-    mod = compiled()
-    assert mod is not None, f"{ahead_of_time.module_path()} is missing or stale: run `make install`"
-    assert mod.source_tag() == ahead_of_time.source_tag()
-    assert kernels() is mod and Path(mod.__file__).resolve() == ahead_of_time.module_path()
-    assert set(ahead_of_time.SIGNATURES) <= set(dir(mod))
+    entry = compiled()
+    assert entry is not None, f"{ahead_of_time.module_path()} is missing or stale: run `make install`"
+    assert entry.module.source_tag() == ahead_of_time.source_tag()
+    assert kernels() is entry and Path(entry.module.__file__).resolve() == ahead_of_time.module_path()
+    assert set(ahead_of_time.SIGNATURES) <= set(dir(entry.module))
     with jit_kernels():
         assert kernels() is neighbour_kernels
+
+
+def test_the_compiled_entry_points_refuse_arrays_of_another_type():
+    """The compiled code trusts its arguments, so its entry points check every array first: another dtype,
+    a read-only, strided or wrongly shaped array is a TypeError naming the argument (unchecked, a wrong dtype
+    reads past the array's end), and the right ones run."""
+    entry = compiled()
+    assert entry is not None
+    n = 6
+
+    def args(**change):
+        a = {"x": 0, "visited": np.zeros(n, bool), "tour": np.zeros(n, np.int64), "filled": 0,
+             "unv": np.arange(n, dtype=np.int64), "where": np.arange(n, dtype=np.int64)}  # fmt: skip
+        a.update(change)
+        return list(a.values())
+
+    frozen = np.zeros(n, np.int64)
+    frozen.setflags(write=False)
+    for bad in (np.zeros(n, np.int32), frozen, np.zeros(2 * n, np.int64)[::2], np.zeros((n, 1), np.int64)):
+        with pytest.raises(TypeError, match="visit: argument 2 must be a writable C-contiguous 1-D int64"):
+            entry.visit(*args(tour=bad))
+    with pytest.raises(TypeError, match="argument 1 must be a writable C-contiguous 1-D bool"):
+        entry.visit(*args(visited=np.zeros(n, np.uint8)))
+    good = args()
+    entry.visit(*good)
+    assert good[1].tolist() == [True] + [False] * (n - 1) and good[2][0] == 0
 
 
 def test_a_module_built_from_other_sources_is_not_used(monkeypatch):

@@ -19,7 +19,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from functools import cache
 from pathlib import Path
-from types import ModuleType
+from types import ModuleType, SimpleNamespace
 
 import numpy as np
 
@@ -27,16 +27,27 @@ MODULE = "_neighbour_kernels_aot"
 _HERE = Path(__file__).resolve().parent
 _SOURCES = ("neighbour_kernels.py", "tour_kernels.py")
 
-_P, _NBR, _LOG = "f8[:, ::1]", "i8[:, ::1]", "i8[:, ::1]"
-_I, _B = "i8[::1]", "b1[::1]"
-#: entry point -> its signature in the compiled module: the arrays as the drivers pass them (C-contiguous
-#: float64 points, int64 nodes, bool flags)
-SIGNATURES = {
-    "visit": f"void(i8, {_B}, {_I}, i8, {_I}, {_I})",
-    "nn_walk": f"i8({_P}, {_NBR}, {_B}, {_I}, i8, {_I}, {_I}, i8)",
-    "search": f"f8({_P}, {_NBR}, {_I}, {_I}, {_I}, {_B}, {_LOG}, {_I}, i8, f8, i8)",
-    "kicks": f"f8({_P}, {_NBR}, {_I}, {_I}, {_I}, {_B}, {_LOG}, {_I}, i8, f8, i8, i8, i8, i8)",
+_F2, _I2 = ("f8", np.float64, 2), ("i8", np.int64, 2)
+_I1, _B1 = ("i8", np.int64, 1), ("b1", np.bool_, 1)
+#: entry point -> (return type, argument types): scalars by name, arrays as (name, dtype, ndim), all of them
+#: C-contiguous and writable (the points as float64, nodes as int64, flags as bool)
+ENTRY_POINTS = {
+    "visit": ("void", ("i8", _B1, _I1, "i8", _I1, _I1)),
+    "nn_walk": ("i8", (_F2, _I2, _B1, _I1, "i8", _I1, _I1, "i8")),
+    "search": ("f8", (_F2, _I2, _I1, _I1, _I1, _B1, _I2, _I1, "i8", "f8", "i8")),
+    "kicks": ("f8", (_F2, _I2, _I1, _I1, _I1, _B1, _I2, _I1, "i8", "f8", "i8", "i8", "i8", "i8")),
 }
+
+
+def _signature(result: str, args) -> str:
+    def one(a):
+        return a if isinstance(a, str) else f"{a[0]}[{', '.join([':'] * (a[2] - 1) + ['::1'])}]"
+
+    return f"{result}({', '.join(one(a) for a in args)})"
+
+
+#: entry point -> its signature in the compiled module
+SIGNATURES = {name: _signature(*spec) for name, spec in ENTRY_POINTS.items()}
 
 _jit_only = False
 
@@ -65,18 +76,42 @@ def module_path() -> Path:
     return _HERE / f"{MODULE}{_suffix()}"
 
 
-def compiled() -> ModuleType | None:
-    """The compiled module if it is built and matches the sources (``source_tag``), else None."""
+def compiled() -> SimpleNamespace | None:
+    """The compiled module's entry points where it is built and matches the sources (``source_tag``)."""
     if not module_path().is_file():
         return None
     try:
         mod = importlib.import_module(f"{__package__}.{MODULE}")
     except ImportError:
         return None
-    return mod if mod.source_tag() == source_tag() else None
+    return _checked(mod) if mod.source_tag() == source_tag() else None
 
 
-def kernels() -> ModuleType:
+@cache
+def _checked(mod: ModuleType) -> SimpleNamespace:
+    """``mod``'s entry points behind a check of their arrays: compiled code trusts its arguments' types, where
+    a wrong dtype would read memory out of bounds and a read-only array be written to."""
+
+    def guard(name, fn, args):
+        arrays = [(k, np.dtype(a[1]), a[2]) for k, a in enumerate(args) if not isinstance(a, str)]
+
+        def call(*values):
+            for k, dtype, ndim in arrays:
+                v = values[k]
+                ok = isinstance(v, np.ndarray) and v.dtype == dtype and v.ndim == ndim
+                if not (ok and (flags := v.flags).c_contiguous and flags.writeable):
+                    raise TypeError(
+                        f"{name}: argument {k} must be a writable C-contiguous {ndim}-D {dtype} array"
+                    )
+            return fn(*values)
+
+        return call
+
+    entry = {name: guard(name, getattr(mod, name), args) for name, (_, args) in ENTRY_POINTS.items()}
+    return SimpleNamespace(module=mod, **entry)
+
+
+def kernels() -> ModuleType | SimpleNamespace:
     """The kernels Step 1 runs: the compiled module where a matching one is built, else the JIT kernels."""
     mod = None if _jit_only else compiled()
     if mod is None:
