@@ -130,8 +130,8 @@ def jit_kernels() -> Iterator[None]:
         _jit_only = before
 
 
-def build(out_dir: Path | None = None) -> Path:
-    """Compile the kernels into the extension module (in ``out_dir``, default beside this file); its path.
+def build() -> Path:
+    """Compile the kernels into the extension module beside this file; its path.
 
     Built in a scratch folder and moved into place in one step, so a process importing it meanwhile sees the
     old module or the new one, never part of one."""
@@ -143,9 +143,8 @@ def build(out_dir: Path | None = None) -> Path:
         warnings.simplefilter("ignore", NumbaPendingDeprecationWarning)  # pycc's; the JIT is the fallback
         from numba.pycc import CC
 
-        out_dir = _HERE if out_dir is None else Path(out_dir)
         tag = source_tag()
-        with tempfile.TemporaryDirectory(dir=out_dir) as scratch:
+        with tempfile.TemporaryDirectory(dir=_HERE) as scratch:
             cc = CC(MODULE)
             cc.output_dir = scratch
             cc.verbose = False
@@ -154,9 +153,8 @@ def build(out_dir: Path | None = None) -> Path:
             cc.export("source_tag", "i8()")(lambda: tag)
             cc.compile()
             (built,) = Path(scratch).glob(f"{MODULE}*")
-            target = out_dir / f"{MODULE}{_suffix()}"
-            os.replace(built, target)
-    return target
+            os.replace(built, module_path())
+    return module_path()
 
 
 if __name__ == "__main__":
