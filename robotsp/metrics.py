@@ -51,7 +51,7 @@ class MaxJointDiff:
     display_name = "max joint diff."
 
     def of_delta(self, delta, velocity, acceleration, weights):
-        return np.max(np.abs(delta) / velocity, axis=-1)
+        return _max_over_joints(np.abs(delta) / velocity)
 
 
 class Linear:
@@ -68,14 +68,23 @@ class Linear:
 METRICS: Registry[Metric] = Registry("metric", [Euclidean(), MaxJointDiff(), Linear()])
 
 
+def _max_over_joints(x: np.ndarray) -> np.ndarray:
+    """``np.max(x, axis=-1)``, joint by joint: the same values (NaN included), about five times faster on an
+    arm's few joints, whose short last axis numpy reduces slowly."""
+    out = x[..., 0].copy()
+    for k in range(1, x.shape[-1]):
+        np.maximum(out, x[..., k], out=out)
+    return out
+
+
 def _linear_duration(delta: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
     # With path parameter s in [0,1], q = a + s*delta: ds/dt <= V = min v_k/|d_k|, d2s/dt2 <= A = min
     # a_k/|d_k|.
     # tv = 1/V, s2 = 1/A. Triangular (V^2/A >= 1 <=> sqrt(s2) >= tv): T = 2 sqrt(s2); trapezoidal: tv + s2/tv.
     # Both are r + s2/r with r = max(tv, sqrt(s2)); r == 0 only for zero displacement, where T = 0.
     ad = np.abs(delta)
-    tv = np.max(ad / v, axis=-1)
-    s2 = np.max(ad / a, axis=-1)
+    tv = _max_over_joints(ad / v)
+    s2 = _max_over_joints(ad / a)
     r = np.maximum(tv, np.sqrt(s2))
     return r + np.divide(s2, r, out=np.zeros_like(r), where=r > 0)
 

@@ -236,3 +236,17 @@ def test_bench_run_accepts_layers():
     assert lines[0].startswith("layered graph: 3 layers")
     assert any(line.startswith("metric linear: all 3-layer edges in") for line in lines)
     assert sum("DP" in line for line in lines) == len(METRICS)
+
+
+def test_the_max_over_joints_equals_numpy_s_max():
+    """The joint-by-joint max the metrics take gives np.max(axis=-1) exactly, NaN and infinities included, for
+    one joint and for many, over any leading shape."""
+    from robotsp.metrics import _max_over_joints
+
+    rng = np.random.default_rng(4)
+    for shape in ((7, 1), (5, 6), (3, 4, 7), (2, 3, 4, 2)):
+        x = rng.normal(size=shape)
+        x[rng.random(shape) < 0.1] = np.inf
+        x[rng.random(shape) < 0.1] = -np.inf
+        x[rng.random(shape) < 0.05] = np.nan
+        assert np.array_equal(_max_over_joints(x), np.max(x, axis=-1), equal_nan=True), shape
