@@ -259,8 +259,8 @@ class RobotWorker:
         turning = np.ones(Q.shape[1], dtype=bool)
         turning[prismatic_joints(self.robot.model)] = False
         pose[:, turning] = np.mod(Q[:, turning] + np.pi, 2 * np.pi) - np.pi
-        _, first, copy_of = np.unique(np.round(pose, 9), axis=0, return_index=True, return_inverse=True)
-        return self.in_collision(Q[first])[copy_of.reshape(-1)]
+        first, copy_of = first_of_each(np.round(pose, 9))
+        return self.in_collision(Q[first])[copy_of]
 
     def in_collision_until_first(self, Q) -> np.ndarray:
         """As ``in_collision``, but stopping at the first colliding configuration (the rows after it read
@@ -273,6 +273,19 @@ class RobotWorker:
 
     def tool_pose(self, q) -> np.ndarray:
         return _tool_pose(self.robot, self._data, q)
+
+
+def first_of_each(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Where each distinct row of ``rows`` (N, d) first occurs, and for each row which of those it equals:
+    ``np.unique(axis=0)``'s index and inverse (the distinct rows in another order), by a stable sort of the
+    columns, several times faster on hundreds of thousands of rows."""
+    order = np.lexsort(rows.T[::-1])
+    ranked = rows[order]
+    starts = np.ones(len(rows), dtype=bool)
+    starts[1:] = (ranked[1:] != ranked[:-1]).any(axis=1)
+    inverse = np.empty(len(rows), dtype=np.intp)
+    inverse[order] = np.cumsum(starts) - 1
+    return order[starts], inverse
 
 
 def _with_margin(gdata: pin.GeometryData, margin: float = CONTACT_MARGIN) -> pin.GeometryData:

@@ -150,3 +150,17 @@ def test_collision_check_until_first_answers_any_and_stops(ur5):
     B = Q[[rows[0], rows[1]]]  # two colliding rows: the second is not checked
     assert w.in_collision(B).tolist() == [True, True]
     assert w.in_collision_until_first(B).tolist() == [True, False]
+
+
+def test_first_of_each_row_is_what_numpy_s_unique_finds():
+    """The distinct rows' first occurrences and each row's group, as np.unique(axis=0) gives them (the
+    distinct rows in another order): rows drawn from a few values, signed zeros among them, and no rows."""
+    from robotsp.robot import first_of_each
+
+    rng = np.random.default_rng(8)
+    for n, d in ((500, 6), (40, 1), (1, 3), (0, 6)):
+        rows = rng.choice([-1.5, -0.0, 0.0, 0.25, 2.0], size=(n, d))
+        first, inverse = first_of_each(rows)
+        _, ref_first, ref_inverse = np.unique(rows, axis=0, return_index=True, return_inverse=True)
+        assert sorted(first.tolist()) == sorted(ref_first.tolist())
+        assert first[inverse].tolist() == ref_first[ref_inverse.reshape(-1)].tolist()
