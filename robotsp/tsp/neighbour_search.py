@@ -34,8 +34,8 @@ def _tolerance(p: np.ndarray) -> float:
 
 
 def _writable(a: np.ndarray) -> np.ndarray:
-    """``a``, or a copy where it is read-only: the kernels are compiled for writable arrays, and a read-only
-    one (a frozen ``Tasks``' positions) would compile each of them a second time."""
+    """``a``, or a copy where it is read-only: the kernels take writable arrays (the compiled module refuses a
+    read-only one, and the JIT would compile each kernel a second time for it, e.g. a frozen ``Tasks``')."""
     return a if a.flags.writeable else a.copy()
 
 
