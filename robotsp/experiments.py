@@ -141,19 +141,24 @@ class SweepRun(TypedDict, total=False):
 
 
 class Step3Run(SweepRun, total=False):
-    """``SweepRun`` and the Step 3 sweeps' settings: ``robot`` (a ``ROBOTS`` name; default the paper's arm)
-    and ``plan_time`` (an optional wall-clock cap per leg in seconds on top of the planner's work budget)."""
+    """``SweepRun`` and the Step 3 sweeps' settings: ``robot`` (a ``ROBOTS`` name; default the paper's arm),
+    ``plan_time`` (an optional wall-clock cap per leg in seconds on top of the planner's work budget) and
+    ``tsp`` (Step 1's solver for RoboTSP and TSP in C-space; default ``two_opt``, ``paper_two_opt`` for the
+    paper's own tours)."""
 
     plan_time: float | None
     robot: str
+    tsp: str
 
 
 def _step3_run(run: Step3Run) -> tuple[dict, SweepRun]:
-    """The Step 3 settings of ``run`` checked ({"plan_time", "robot"}), and the rest of it."""
+    """The Step 3 settings of ``run`` checked ({"plan_time", "robot", "tsp"}), and the rest of it."""
     rest: dict = dict(run)
-    robot = str(rest.pop("robot", DEFAULT_ROBOT))
+    robot, tsp = rest.pop("robot", DEFAULT_ROBOT), rest.pop("tsp", "two_opt")
     ROBOTS.get(robot)
-    settings = {"plan_time": optional_positive(rest.pop("plan_time", None), "plan_time"), "robot": robot}
+    TSP_SOLVERS.get(tsp)
+    settings = {"plan_time": optional_positive(rest.pop("plan_time", None), "plan_time"), "robot": robot,
+                "tsp": tsp}  # fmt: skip
     return settings, SweepRun(**rest)
 
 
@@ -176,6 +181,10 @@ def _sweep(fn, cases: list[dict], name: str, run: SweepRun) -> pd.DataFrame:
         df["step"] = np.pi / df["divisor"]
         df["step_label"] = df["divisor"].map(step_label)
     return frame(df, name)
+
+
+#: the methods whose Step 1 is the sweep's TSP solver (``Step3Run``'s ``tsp``): the paper's two
+TSP_METHODS = ("robotsp", "tsp_cspace")
 
 
 # -------------------- worker caches
@@ -275,9 +284,10 @@ def _warm(solver: str) -> None:
     solve_tsp(np.random.default_rng(0).random((12, 3)), solver=solver)
 
 
-def _tsp_case(n: int, solver: str, time_limit: float | None) -> dict:
+def _tsp_case(n: int, solver: str, time_limit: float | None, paper_positions: bool = False) -> dict:
     _warm(solver)
-    tour = solve_tsp(_panel().first(n).positions, solver=solver, time_limit=time_limit)
+    points = paper.targets()[:n, :3] if paper_positions else _panel().first(n).positions
+    tour = solve_tsp(points, solver=solver, time_limit=time_limit)
     return {
         "n": n,
         "solver": solver,
@@ -294,13 +304,20 @@ def tsp_benchmark(
     solvers: Sequence[str] = ("exact", "two_opt", "rnn", "lkh"),
     *,
     time_limit: float | None = None,
+    paper_positions: bool = False,
     **run: Unpack[SweepRun],
 ) -> pd.DataFrame:
     """Step 1 TSP solvers on the first n holes of the panel (as in the paper, no home node):
-    n, solver, cost (m), cpu_time (s), optimal, bound, gap = cost / exact cost at that n − 1."""
+    n, solver, cost (m), cpu_time (s), optimal, bound, gap = cost / exact cost at that n − 1.
+
+    ``paper_positions``: the holes where the paper's results file puts them (``paper.targets``), not the
+    panel's: the same points to 1.4e-16 m, but the paper's 2-opt breaks exact ties between equal lengths by
+    those last bits, so only these give its tours."""
     sizes, solvers = _check_sizes(sizes), _check_names(solvers, TSP_SOLVERS, "solvers")
     time_limit = optional_positive(time_limit, "time_limit")
-    cases = _grid({"n": sizes, "solver": solvers}, time_limit=time_limit)
+    if not isinstance(paper_positions, bool):
+        raise InputError(f"paper_positions must be True or False, got {paper_positions!r}")
+    cases = _grid({"n": sizes, "solver": solvers}, time_limit=time_limit, paper_positions=paper_positions)
     df = _sweep(_tsp_case, cases, "tsp_solvers", run)
     df["gap"] = gap(df, "solver", "exact", "cost")
     return df
@@ -309,9 +326,11 @@ def tsp_benchmark(
 # -------------------- Step 2: metrics
 
 
-def _metric_case(n: int, metric: str, step_size: float, seed: int, plan_time: float, robot: str) -> dict:
+def _metric_case(
+    n: int, metric: str, step_size: float, seed: int, plan_time: float, robot: str, tsp: str
+) -> dict:
     problem, arm = _setup(n, seed, step_size, robot, metric)
-    sol = _step3(solve(problem.tasks, problem=problem), problem, seed, plan_time)
+    sol = _step3(solve(problem.tasks, problem=problem, tsp=tsp), problem, seed, plan_time)
     return {**_row(sol, n=n, robot=robot, metric=metric), "cpu_time": sol.stage_cpu["sequence"]}
 
 
@@ -368,9 +387,9 @@ def metric_benchmark(
 # -------------------- Step 3: planner seeds
 
 
-def _seed_case(n: int, seed: int, step_size: float, plan_time: float, robot: str) -> dict:
+def _seed_case(n: int, seed: int, step_size: float, plan_time: float, robot: str, tsp: str) -> dict:
     problem, _ = _setup(n, 0, step_size, robot)
-    sol = _step3(solve(problem.tasks, problem=problem), problem, seed, plan_time)
+    sol = _step3(solve(problem.tasks, problem=problem, tsp=tsp), problem, seed, plan_time)
     return _row(sol, n=n, robot=robot, seed=seed)
 
 
@@ -397,10 +416,10 @@ def seed_benchmark(
 # -------------------- discretisation
 
 
-def _step_case(n: int, divisor: int, seed: int, plan_time: float, robot: str) -> dict:
+def _step_case(n: int, divisor: int, seed: int, plan_time: float, robot: str, tsp: str = "two_opt") -> dict:
     """RoboTSP's Steps 1–3 on the n-hole subset (``subset``) at the free-DoF step π / divisor."""
     problem, arm = _setup(n, seed, np.pi / divisor, robot)
-    sol = _step3(solve(problem.tasks, problem=problem), problem, seed, plan_time)
+    sol = _step3(solve(problem.tasks, problem=problem, tsp=tsp), problem, seed, plan_time)
     return _row(sol, n=n, robot=robot, divisor=divisor)
 
 
@@ -424,10 +443,12 @@ def discretization_benchmark(
 
 
 def _comparison_case(
-    n: int, method: str, seed: int, plan_time: float, options: dict, solver: str, robot: str
+    n: int, method: str, seed: int, plan_time: float, options: dict, solver: str, robot: str, tsp: str
 ) -> dict:
-    """One row of the comparison: ``solver`` (a METHODS name) with ``options``, reported as ``method``."""
+    """One row of the comparison: ``solver`` (a METHODS name) with ``options``, reported as ``method``;
+    RoboTSP and TSP in C-space with the TSP solver ``tsp``."""
     problem, arm = _setup(n, seed, np.pi / 4, robot)
+    options = {**options, "tsp": tsp} if solver in TSP_METHODS else options
     sol = solve(problem.tasks, problem=problem, method=solver, seed=seed, **options)
     return _row(_step3(sol, problem, seed, plan_time), n=n, robot=robot, method=method)
 

@@ -23,7 +23,8 @@ DIVISORS = (1, 2, 3, 4, 6, 12)
 #: the seed of the authors' benchmark script: np.random.seed(1), then one legacy draw per size in order
 SUBSET_SEED = 1
 #: our names of the file's solvers, metrics and methods, in the file's row order
-TSP_SOLVERS = {b"Exact": "exact", b"2-Opt": "two_opt", b"RNN": "rnn"}
+#: (the file's 2-Opt is the paper's own 2-opt, ``paper_two_opt``: it ends on the file's six tours)
+TSP_SOLVERS = {b"Exact": "exact", b"2-Opt": "paper_two_opt", b"RNN": "rnn"}
 METRICS = {
     b"Euclidean": "euclidean",
     b"Max Joint Difference": "max_joint_diff",

@@ -25,7 +25,8 @@ STEP_LABELS = ("π", "π/2", "π/3", "π/4", "π/6", "π/12")
 # one colour per variant, shared by our line and the paper's (GLKH is the paper's GTSP solver)
 COLORS = {
     "exact": "C5",
-    "two_opt": "C1",
+    "paper_two_opt": "C1",
+    "two_opt": "C7",
     "rnn": "C2",
     "lkh": "C3",
     "euclidean": "C0",
@@ -194,7 +195,7 @@ def tsp_solvers(df: pd.DataFrame, reference: pd.DataFrame | None = None) -> Figu
     optimality gap to the exact tour where it ran."""
     _need(df, ("n", "solver", "cost", "cpu_time"), "tsp_solvers")
     ref = _reference(reference, "tsp_solvers")
-    order = ("exact", "two_opt", "rnn", "lkh")
+    order = ("exact", "paper_two_opt", "two_opt", "rnn", "lkh")
     keys = _keys(df, ref, "solver", order)
     fig, (a_t, a_c, a_g) = _panels(3)
     for data, paper in ((df, False), (ref, True)):

@@ -21,6 +21,7 @@ from . import paper
 #: relative tolerance per (study, quantity); None: compared, not judged
 TOLERANCES: dict[tuple[str, str], float] = {
     ("tsp", "cost:exact"): 1e-6,
+    ("tsp", "cost:paper_two_opt"): 1e-6,
     ("discretization", "num_configurations"): 0.01,
     ("discretization", "execution_time"): 0.10,
     ("metric", "execution_time"): 0.10,
@@ -166,23 +167,73 @@ def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = Non
         )
     if quantity == "execution_time":
         return (
-            f"{ours:.1f} s vs {theirs:.1f} s ({d:+.1%}): Step 3's planners differ (the paper's: OpenRAVE "
-            "BiRRT, 100 iterations, 30 shortcut rounds, OpenRAVE's retimer; ours: straight lines where free, "
-            f"else RRT-Connect with shortcutting, TOPP-RA){_paper_metric_runs(n)}"
+            f"{ours:.1f} s vs {theirs:.1f} s ({d:+.1%}): Step 3 differs (the paper's planned every leg with "
+            "OpenRAVE's BiRRT, 100 iterations, both ways and the shorter kept, then 30 rounds of parabolic "
+            "smoothing; ours takes the straight "
+            f"line where it is free, else RRT-Connect with shortcutting, timed by TOPP-RA)"
+            f"{_same_configurations(tables)}{_paper_metric_runs(n)}{_our_metric_runs(n, tables)}"
         )
     if quantity.startswith("cspace_cost"):
         return f"{ours:.2f} vs {theirs:.2f} ({d:+.1%}): {_tour_evidence(n, ours, theirs, tables)}"
     return f"{ours:.4g} vs {theirs:.4g} ({d:+.1%})"
 
 
+#: C-space costs this close (relative) are the same configurations: the sum of 27 or more edge costs
+SAME_COST = 1e-5
+
+
+def _same_configurations(tables: Ours | None) -> str:
+    """Where our RoboTSP visits the paper's own configurations (its C-space cost equals the paper's), the two
+    execution times there: Step 3's difference alone, on equal input."""
+    if tables is None or tables.comparison is None or not len(tables.comparison):
+        return ""
+    c = tables.comparison
+    for n in paper.SIZES:
+        row = c[(c["method"] == "robotsp") & (c["n"] == n)]
+        if row.empty or "cspace_cost" not in row:
+            continue
+        cost, theirs = (
+            float(row["cspace_cost"].iloc[0]),
+            paper.value("comparison", n, "robotsp", "cspace_cost"),
+        )
+        if not (np.isfinite(cost) and abs(cost / theirs - 1) <= SAME_COST):
+            continue
+        median = _seed_median(tables, n)
+        ours = median[0] if median else float(row["execution_time"].iloc[0])
+        paper_time = paper.value("comparison", n, "robotsp", "execution_time")
+        return (
+            f"; on the same configurations (RoboTSP at {n} holes, C-space cost {cost:.4f} in both) ours "
+            f"takes {ours:.1f} s{' (median of the planner seeds)' if median else ''}, the paper's "
+            f"{paper_time:.1f} s ({ours / paper_time - 1:+.1%})"
+        )
+    return ""
+
+
 def _paper_metric_runs(n: int) -> str:
-    """The paper's own execution times at n holes under its three metrics (the spread of its Step 3)."""
+    """The paper's own execution times at n holes under its three metrics: one Step 1 tour (task space, the
+    same under every metric), so their spread is Step 2's choices and Step 3's."""
     m = paper.metrics()
     m = m[m["n"] == n]
     if m.empty:
         return ""
     runs = ", ".join(f"{r.metric} {r.execution_time:.1f} s" for r in m.itertuples())
-    return f"; the paper's own runs at {n} holes under its three metrics took {runs}"
+    spread = m["execution_time"].max() / m["execution_time"].min() - 1
+    return (
+        f"; at {n} holes the paper's runs under its three metrics, which share Step 1's tour, took {runs} "
+        f"({spread:.0%} apart)"
+    )
+
+
+def _our_metric_runs(n: int, tables: Ours | None) -> str:
+    """Our execution times at n holes under the three metrics, beside the paper's."""
+    if tables is None or tables.metrics is None or "execution_time" not in tables.metrics:
+        return ""
+    m = tables.metrics[tables.metrics["n"] == n].drop_duplicates("metric")
+    t = m["execution_time"].astype(float)
+    if m.empty or not np.isfinite(t).all():
+        return ""
+    runs = ", ".join(f"{v:.1f}" for v in t)
+    return f", ours {runs} s ({t.max() / t.min() - 1:.0%} apart)"
 
 
 def _tour_evidence(n: int, ours: float, theirs: float, tables: Ours | None) -> str:
@@ -239,7 +290,12 @@ def markdown(df: pd.DataFrame, provenance_line: str = "") -> str:
         "the home twice, with ours plus those two. A blank *within* is a number compared, not judged (CPU "
         "times on another machine and implementation; the baselines). Where RoboTSP ran once per planner "
         "seed (`data/results/planner_seeds.csv`), its comparison execution time is the median, as its row "
-        "says.",
+        "says. Step 1 of RoboTSP and of TSP in C-space is the paper's own 2-opt (`paper_two_opt`), which "
+        "ends on the file's six TSP-study tours from the file's own hole positions. It breaks exact ties "
+        "between equal lengths (the holes lie on a grid) by the coordinates' last bits, and the paper's "
+        "RoboTSP took its Step 1 points from forward kinematics of IK solutions, bits we cannot reproduce: "
+        "at 25 holes our RoboTSP visits the paper's own configurations (the same C-space cost), at larger "
+        "sizes another of the tours those ties allow.",
         "",
     ]
     if provenance_line:

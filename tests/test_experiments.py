@@ -14,6 +14,9 @@ SIZES = (5, 8)
 #: the sweeps here run in the UR5's cell: the same code paths as the paper's cell at a fifth of Step 3's work
 #: (the notebooks' tests run the paper's cell)
 ROBOT = "ur5"
+#: the notebooks' Step 1: the paper's own 2-opt for RoboTSP (02–04), and 01's solvers, on the file's positions
+TSP = "paper_two_opt"
+TSP_SOLVERS = ("exact", "paper_two_opt", "two_opt", "rnn", "lkh")
 #: the columns of every result table (robotsp.results.COLUMNS), plus the note every sweep adds
 CONTRACT = {
     "tsp_solvers": ["n", "solver", "cost", "cpu_time", "optimal", "bound", "gap"],
@@ -91,6 +94,7 @@ def comparison(shared):
             gtsp_time_limit=None,
             lkh_trials=(20,),
             robot=ROBOT,
+            tsp=TSP,
             progress=False,
         ),
     )
@@ -99,7 +103,7 @@ def comparison(shared):
 def test_columns_follow_the_contract(tsp, metrics, discretization, comparison):
     """Each sweep returns exactly the contract's columns (then note), one row per (size, variant)."""
     frames = {
-        "tsp_solvers": (tsp, 4),
+        "tsp_solvers": (tsp, 5),
         "metrics": (metrics, 3),
         "discretization": (discretization, 2),
         "comparison": (comparison, 3),
@@ -164,7 +168,7 @@ def test_every_metric_and_method_sees_the_same_subsets(metrics, discretization, 
 def test_planner_seeds_keep_the_subset_and_seed_0_is_the_metric_sweeps_run(metrics):
     """seed_benchmark varies Step 3's seed alone, on the same subset: seed 0 equals the metric sweep's
     max_joint_diff run, one row per seed."""
-    df = ex.seed_benchmark((5,), (0, 1), robot=ROBOT, progress=False)
+    df = ex.seed_benchmark((5,), (0, 1), robot=ROBOT, tsp=TSP, progress=False)
     assert list(df.columns) == list(results.COLUMNS["planner_seeds"]) and df.seed.tolist() == [0, 1]
     mine = metrics[(metrics.metric == "max_joint_diff") & (metrics.n == 5)].iloc[0]
     assert df.execution_time[0] == mine.execution_time and df.cspace_cost[0] == mine.cspace_cost
@@ -232,7 +236,7 @@ def test_run_cases_keeps_case_order_and_records_errors():
 def test_two_jobs_give_the_serial_results(tsp, discretization):
     """Two joblib workers reproduce the serial sweep's deterministic columns, in the same row order."""
     par = {
-        "tsp_solvers": ex.tsp_benchmark(SIZES, n_jobs=2, progress=False),
+        "tsp_solvers": ex.tsp_benchmark(SIZES, TSP_SOLVERS, paper_positions=True, n_jobs=2, progress=False),
         "discretization": ex.discretization_benchmark(SIZES, (1, 4), n_jobs=2, robot=ROBOT, progress=False),
     }
     for name, ser in (("tsp_solvers", tsp), ("discretization", discretization)):
@@ -250,8 +254,12 @@ def test_dask_cluster_gives_the_serial_results(tsp):
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
-        by_client = ex.tsp_benchmark(SIZES, scheduler=client, progress=False)
-        by_address = ex.tsp_benchmark(SIZES, scheduler=cluster.scheduler_address, progress=False)
+        by_client = ex.tsp_benchmark(
+            SIZES, TSP_SOLVERS, paper_positions=True, scheduler=client, progress=False
+        )
+        by_address = ex.tsp_benchmark(
+            SIZES, TSP_SOLVERS, paper_positions=True, scheduler=cluster.scheduler_address, progress=False
+        )
     cols = DETERMINISTIC["tsp_solvers"]
     pd.testing.assert_frame_equal(by_client[cols], tsp[cols])
     pd.testing.assert_frame_equal(by_address[cols], tsp[cols])

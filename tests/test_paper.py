@@ -32,7 +32,7 @@ def test_frames_have_the_contract_columns_and_one_row_per_size_and_variant():
 
 def test_variant_names_match_ours():
     """Solver, metric and method names are the registry names our benchmarks use."""
-    assert set(paper.tsp_solvers().solver) == {"exact", "two_opt", "rnn"}
+    assert set(paper.tsp_solvers().solver) == {"exact", "paper_two_opt", "rnn"}
     assert set(paper.metrics().metric) == {"euclidean", "max_joint_diff", "linear"}
     assert set(paper.comparison().method) == {
         "robotsp", "tsp_cspace", "gtsp_glkh100", "gtsp_glkh500", "gtsp_glkh1000"
@@ -59,7 +59,7 @@ def test_table_one_grows_with_holes_and_with_finer_steps():
     "table, n, key, column, printed",
     [  # as printed in the paper's text, figures and Table I (rounded there)
         ("tsp_solvers", 245, "exact", "cpu_time", 1859.0),
-        ("tsp_solvers", 100, "two_opt", "cost", 2.604),
+        ("tsp_solvers", 100, "paper_two_opt", "cost", 2.604),
         ("tsp_solvers", 245, "exact", "cost", 6.231),
         ("metrics", 245, "linear", "cpu_time", 177.0),
         ("metrics", 200, "linear", "execution_time", 82.0),

@@ -134,3 +134,25 @@ def test_robotsps_execution_time_is_the_median_of_its_planner_seeds_and_says_so(
         ]
         == "no"
     )
+
+
+def test_an_execution_time_outside_cites_the_same_configurations_and_both_metric_spreads():
+    """Our max_joint_diff run at 50 holes 30 % slower: its reason gives Step 3 on the same configurations
+    (the first size where our C-space cost is the paper's: 25 holes, 13.7087, both 19.7 s) and the three
+    metrics' times at 50 holes, the paper's and ours (hand-computed: 36.1 · 1.3 = 47.0 s; 47.0 / 28.4 − 1 =
+    65 % apart). With our C-space costs 0.1 % off everywhere, the first clause goes: no configurations are
+    the same."""
+    ours = _ours_equal_to_the_paper()
+    m = ours.metrics.copy()
+    m.loc[(m["n"] == 50) & (m["metric"] == "max_joint_diff"), "execution_time"] *= 1.3
+    df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, m, ours.discretization, ours.comparison))
+    (why,) = df[df["within"] == "no"]["why"]
+    same = "on the same configurations (RoboTSP at 25 holes, C-space cost 13.7087 in both) ours takes 19.7 s"
+    assert f"{same}, the paper's 19.7 s (+0.0%)" in why
+    theirs = "euclidean 28.4 s, max_joint_diff 36.1 s, linear 36.1 s (27% apart)"
+    assert f"{theirs}, ours 28.4, 47.0, 36.1 s (65% apart)" in why
+    c = ours.comparison.copy()
+    c["cspace_cost"] *= 1.001
+    df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, m, ours.discretization, c))
+    (why,) = df[(df["within"] == "no") & (df["study"] == "metric")]["why"]
+    assert "same configurations" not in why and "(65% apart)" in why

@@ -10,7 +10,7 @@ from robotsp.errors import InputError
 from robotsp.tsp import TSP_SOLVERS, Tour, distance_matrix, solve_tsp, tour_cost
 from robotsp.tsp.exact import _violated_sets
 
-SOLVERS = ["exact", "two_opt", "rnn", "lkh"]
+SOLVERS = ["exact", "two_opt", "rnn", "lkh", "paper_two_opt"]
 
 
 def _points(n, seed, dim=2):
@@ -25,7 +25,7 @@ def _brute_force(d):
 
 
 def test_registry_names():
-    """The four solvers are registered under their documented names."""
+    """The five solvers are registered under their documented names."""
     assert sorted(TSP_SOLVERS.names()) == sorted(SOLVERS)
 
 

@@ -2,7 +2,8 @@
 
 Solvers, chosen by name from ``TSP_SOLVERS``: ``exact`` (SCIP branch-and-cut with lazy subtour
 elimination, proves optimality), ``two_opt`` (2-opt + Or-opt from nearest neighbour), ``rnn``
-(repeated nearest neighbour) and ``lkh`` (LKH-3 through elkai)."""
+(repeated nearest neighbour), ``lkh`` (LKH-3 through elkai) and ``paper_two_opt`` (the paper's own 2-opt,
+to reproduce its results)."""
 
 from __future__ import annotations
 
@@ -28,9 +29,10 @@ from .base import (
 from .exact import Exact
 from .lkh import LKH
 from .local_search import RepeatedNearestNeighbour, TwoOpt
+from .paper_two_opt import PaperTwoOpt
 
 TSP_SOLVERS: Registry[TSPSolver] = Registry(
-    "TSP solver", [Exact(), TwoOpt(), RepeatedNearestNeighbour(), LKH()]
+    "TSP solver", [Exact(), TwoOpt(), RepeatedNearestNeighbour(), LKH(), PaperTwoOpt()]
 )
 
 __all__ = [
