@@ -141,10 +141,29 @@ def rows(ours: Ours, why_fn=None) -> pd.DataFrame:
         for q in ("cpu_time", "cspace_cost", "execution_time"):
             v = _lookup(comparison, OUR_METHOD[r.method], r.n, q)
             median = _seed_median(ours, r.n) if (r.method, q) == ("robotsp", "execution_time") else None
-            v, note = median if median else (v, "")
+            v, note = median if median else (v, _not_run(ours, r.method, r.n) if np.isnan(v) else "")
             out.append(_row("comparison", q, r.method, r.n, getattr(r, q), v, why_fn, note))
     df = pd.DataFrame(out, columns=COLUMNS)
     return df
+
+
+def _not_run(ours: Ours, method: str, n: int) -> str:
+    """Why a GLKH row has no number of ours at n holes: LKH with the paper's trial count runs only up to a
+    size (the comparison's ``lkh_trials_max_targets``); its CPU time at the largest size it ran, and the
+    paper's at n."""
+    if method not in paper.GLKH_TRIALS or ours.comparison is None or not len(ours.comparison):
+        return ""
+    c = ours.comparison[ours.comparison["method"] == OUR_METHOD[method]]
+    theirs = paper.value("comparison", n, method, "cpu_time")
+    if c.empty:
+        return f"not run (the comparison's methods leave it out); the paper's took {theirs:,.0f} s"
+    c = c.drop_duplicates("n").sort_values("n")
+    took = ", ".join(f"{t:.0f} s at {m}" for m, t in zip(c["n"], c["cpu_time"].astype(float), strict=True))
+    return (
+        f"not run: LKH with {paper.GLKH_TRIALS[method]} trials runs up to {int(c['n'].max())} holes in "
+        f"`make figures` (04_comparison's lkh_trials_max_targets), within its 30-minute budget (ours took "
+        f"{took}); the paper's took {theirs:,.0f} s at {n} holes"
+    )
 
 
 def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = None) -> str:

@@ -156,3 +156,21 @@ def test_an_execution_time_outside_cites_the_same_configurations_and_both_metric
     df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, m, ours.discretization, c))
     (why,) = df[(df["within"] == "no") & (df["study"] == "metric")]["why"]
     assert "same configurations" not in why and "(65% apart)" in why
+
+
+def test_a_glkh_row_not_run_says_up_to_which_size_lkh_ran_and_what_it_took():
+    """Without our GLKH rows above 50 holes, each of the paper's numbers there says why ours is missing: the
+    largest size LKH ran at, our CPU times up to it (here the paper's own) and the paper's at that size."""
+    ours = _ours_equal_to_the_paper()
+    c = ours.comparison
+    c = c[~(c["method"].str.startswith("gtsp_lkh") & (c["n"] > 50))]
+    df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, ours.metrics, ours.discretization, c))
+    missing = df[df["variant"].str.startswith("gtsp_glkh") & (df["n"] > 50)]
+    assert len(missing) == 3 * 3 * 4 and missing["ours"].isna().all()
+    row = missing[(missing["variant"] == "gtsp_glkh100") & (missing["n"] == 100)].iloc[0]
+    assert row.why == (
+        "not run: LKH with 100 trials runs up to 50 holes in `make figures` (04_comparison's "
+        "lkh_trials_max_targets), within its 30-minute budget (ours took 46 s at 25, 175 s at 50); the "
+        "paper's took 453 s at 100 holes"
+    )
+    assert (df[~df.index.isin(missing.index)]["why"] == "").all()
