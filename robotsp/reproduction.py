@@ -353,8 +353,9 @@ def figure(df: pd.DataFrame):
     fig, axes = plt.subplots(1, len(groups), figsize=(3.0 * len(groups), 3.2), layout="constrained",
                              squeeze=False)  # fmt: skip
     for ax, ((study, quantity), part) in zip(axes[0], groups, strict=True):
-        tol = part["tolerance"].iloc[0]
-        ax.axhspan(-100 * tol, 100 * tol, color="C2", alpha=0.15, lw=0, label=f"±{tol:.0%}")
+        tols = [t for t in dict.fromkeys(part["tolerance"]) if t != FAILURE]  # failures: judged, not banded
+        if tols:
+            ax.axhspan(-100 * tols[0], 100 * tols[0], color="C2", alpha=0.15, lw=0, label=_tolerance(tols[0]))
         for k, (variant, v) in enumerate(part.groupby("variant", sort=False)):
             ok = v["within"] == "yes"
             y = 100 * v["difference"].fillna(0.0)

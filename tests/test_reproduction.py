@@ -174,3 +174,18 @@ def test_a_glkh_row_not_run_says_up_to_which_size_lkh_ran_and_what_it_took():
         "paper's took 453 s at 100 holes"
     )
     assert (df[~df.index.isin(missing.index)]["why"] == "").all()
+
+
+def test_the_figure_bands_each_panel_by_its_numeric_tolerance_and_names_it():
+    """One panel per judged quantity; its band and legend give the stated tolerance (a failure-judged
+    variant, TSP in C-space's execution time, adds no band of its own)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    fig = reproduction.figure(reproduction.rows(_ours_equal_to_the_paper()))
+    legends = {ax.get_title(): [t.get_text() for t in ax.get_legend().get_texts()] for ax in fig.axes}
+    assert legends["tsp: cost"][0] == "equal (±1e-06)"
+    assert legends["comparison: execution_time"][:3] == ["±10%", "tsp_cspace", "robotsp"]
+    bands = {ax.get_title(): [p.get_height() for p in ax.patches] for ax in fig.axes}
+    assert bands["comparison: execution_time"] == [pytest.approx(20.0)]
+    assert bands["discretization: num_configurations"] == [pytest.approx(2.0)]
