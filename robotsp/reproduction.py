@@ -197,7 +197,7 @@ def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = Non
     return f"{ours:.4g} vs {theirs:.4g} ({d:+.1%})"
 
 
-#: C-space costs this close (relative) are the same configurations: the sum of 27 or more edge costs
+#: the relative difference under which our RoboTSP's C-space cost counts as the paper's own configurations
 SAME_COST = 1e-5
 
 

@@ -22,10 +22,9 @@ def first_improvement_two_opt(d: np.ndarray) -> np.ndarray:
     t = np.arange(n)
     if n < 4:
         return t
-    i, k = np.triu_indices(n, 1)
-    keep = i < n - 1
-    keep[(i == 0) & (k == n - 1)] = False  # its two edges share a node: not a move
-    i, k = i[keep], k[keep]  # row-major order: the order the paper's loops visit the moves
+    i, k = np.triu_indices(n, 1)  # row-major: the order the paper's loops visit the moves
+    keep = ~((i == 0) & (k == n - 1))  # that move's two edges share a node: not a move
+    i, k = i[keep], k[keep]
     while True:
         a, b, c, e = t[i - 1], t[i], t[k], t[(k + 1) % n]
         gains = d[a, b] + d[c, e] > d[a, c] + d[b, e]
