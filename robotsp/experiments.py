@@ -349,6 +349,8 @@ def _row(sol: Solution, **fields) -> dict:
         "execution_time": _time(sol.execution_time),
         "cpu_time": sol.cpu_time,
         "failures": len(sol.failures),
+        "rrt_legs": len(sol.rrt_legs) if sol.legs is not None else None,
+        "rrt_time": _time(sum(leg.trajectory.duration for leg in sol.rrt_legs) if sol.complete else None),
         "solved": sol.solved,
         "stopped_by_limit": bool(sol.info.get("stopped_by_limit", False)),
         "note": _failure_note(sol),
@@ -376,7 +378,8 @@ def metric_benchmark(
 ) -> pd.DataFrame:
     """RoboTSP with each configuration-space metric on the same subsets (``subset``): n, metric,
     cpu_time (Step 2: edge costs + DP, s), cspace_cost (in that metric), execution_time (Step 3, s; NaN if a
-    leg failed), failures, num_configurations."""
+    leg failed), failures, num_configurations, rrt_legs and rrt_time (the legs planned around an obstacle and
+    their share of the execution time)."""
     sizes, metrics = _check_sizes(sizes), _check_names(metrics, METRICS, "metrics")
     seed, step_size = validate_seed(seed), positive(step_size, "step_size")
     settings, sweep = _step3_run(run)
@@ -432,7 +435,7 @@ def discretization_benchmark(
 ) -> pd.DataFrame:
     """RoboTSP at free-DoF steps π / divisor on the same subsets (``subset``): n, step_label, step (rad),
     num_configurations (Table I), cpu_time (Steps 1–3 incl. IK, s), execution_time (s; NaN if a leg
-    failed)."""
+    failed), rrt_legs and rrt_time (the legs planned around an obstacle and their share of it)."""
     sizes, divisors = _check_sizes(sizes), _check_divisors(divisors)
     settings, sweep = _step3_run(run)
     cases = _grid({"n": sizes, "divisor": divisors}, seed=validate_seed(seed), **settings)

@@ -186,15 +186,50 @@ def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = Non
         )
     if quantity == "execution_time":
         return (
-            f"{ours:.1f} s vs {theirs:.1f} s ({d:+.1%}): Step 3 differs (the paper's planned every leg with "
-            "OpenRAVE's BiRRT, 100 iterations, both ways and the shorter kept, then 30 rounds of parabolic "
-            "smoothing; ours takes the straight "
+            f"{ours:.1f} s vs {theirs:.1f} s ({d:+.1%}): "
+            f"{_rrt_legs(study, variant, n, theirs, tables)}Step 3 differs (the paper's planned every leg "
+            "with OpenRAVE's BiRRT, 100 iterations, both ways and the shorter kept, then 30 rounds of "
+            "parabolic smoothing; ours takes the straight "
             f"line where it is free, else RRT-Connect with shortcutting, timed by TOPP-RA)"
             f"{_same_configurations(tables)}{_paper_metric_runs(n)}{_our_metric_runs(n, tables)}"
         )
     if quantity.startswith("cspace_cost"):
         return f"{ours:.2f} vs {theirs:.2f} ({d:+.1%}): {_tour_evidence(n, ours, theirs, tables)}"
     return f"{ours:.4g} vs {theirs:.4g} ({d:+.1%})"
+
+
+#: where each study's rows are in our tables: (table, the column naming the paper's variant)
+_CASES = {"metric": ("metrics", "metric"), "discretization": ("discretization", "step_label"),
+          "comparison": ("comparison", "method")}  # fmt: skip
+
+
+def _rrt_legs(study: str, variant: str, n: int, theirs: float, tables: Ours | None) -> str:
+    """Where our run's time goes: its straight legs and the legs around an obstacle (RRT-Connect). Where the
+    straight line is free both Step 3s make the same time-optimal move (OpenRAVE's BiRRT extends toward the
+    goal first), so the paper's total less our straight legs is what its planned legs would have taken on
+    our configurations."""
+    if tables is None or study not in _CASES:
+        return ""
+    table, key = _CASES[study]
+    df = getattr(tables, table)
+    if df is None or not {"rrt_legs", "rrt_time"} <= set(df):
+        return ""
+    row = df[(df[key] == OUR_METHOD.get(variant, variant)) & (df["n"] == n)]
+    if row.empty:
+        return ""
+    k, planned = int(row["rrt_legs"].iloc[0]), float(row["rrt_time"].iloc[0])
+    straight = float(row["execution_time"].iloc[0]) - planned
+    if not (np.isfinite(planned) and np.isfinite(straight)):
+        return ""
+    legs = f"ours spends {straight:.1f} s on straight legs and {planned:.1f} s on {k} around an obstacle; "
+    rest = theirs - straight
+    if rest < 0:
+        return f"{legs}the paper's total is below our straight legs alone, so its configurations differ; "
+    return (
+        f"{legs}where the line is free both Step 3s make the same time-optimal move (OpenRAVE's BiRRT "
+        f"extends toward the goal first), which leaves {rest:.1f} s of the paper's total for the legs it had "
+        f"to plan ({planned:.1f} s in ours); "
+    )
 
 
 #: the relative difference under which our RoboTSP's C-space cost counts as the paper's own configurations
@@ -314,7 +349,10 @@ def markdown(df: pd.DataFrame, provenance_line: str = "") -> str:
         "between equal lengths (the holes lie on a grid) by the coordinates' last bits, and the paper's "
         "RoboTSP took its Step 1 points from forward kinematics of IK solutions, bits we cannot reproduce: "
         "at 25 holes our RoboTSP visits the paper's own configurations (the same C-space cost), at larger "
-        "sizes another of the tours those ties allow.",
+        "sizes another of the tours those ties allow. An execution time outside its tolerance is split "
+        "into our straight legs and our legs around an obstacle (`rrt_legs`, `rrt_time` in the result "
+        "tables): where the straight line is free both Step 3s make the same time-optimal move, so the "
+        "paper's total less our straight legs is what its planner took for the legs it had to plan.",
         "",
     ]
     if provenance_line:

@@ -125,6 +125,11 @@ class Solution:
         return tuple(leg for leg in self.legs or () if leg.failed)
 
     @property
+    def rrt_legs(self) -> tuple[Leg, ...]:
+        """The legs whose straight line was blocked, planned around the obstacle by RRT-Connect."""
+        return tuple(leg for leg in self.legs or () if leg.kind is PathKind.RRT_CONNECT)
+
+    @property
     def trajectories(self) -> tuple[Trajectory | None, ...]:
         return tuple(leg.trajectory for leg in self.legs or ())
 

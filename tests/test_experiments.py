@@ -29,6 +29,8 @@ CONTRACT = {
         "execution_time",
         "failures",
         "num_configurations",
+        "rrt_legs",
+        "rrt_time",
     ],
     "discretization": [
         "n",
@@ -38,6 +40,8 @@ CONTRACT = {
         "num_configurations",
         "cpu_time",
         "execution_time",
+        "rrt_legs",
+        "rrt_time",
     ],
     "comparison": [
         "n",
@@ -50,6 +54,8 @@ CONTRACT = {
         "solved",
         "stopped_by_limit",
         "gap",
+        "rrt_legs",
+        "rrt_time",
     ],
 }
 DETERMINISTIC = {
@@ -130,6 +136,11 @@ def test_dtypes(tsp, metrics, discretization, comparison):
     assert pd.api.types.is_bool_dtype(comparison.solved) and pd.api.types.is_bool_dtype(
         comparison.stopped_by_limit
     )
+    for df in (metrics, discretization, comparison):  # legs around an obstacle: a part of the execution time
+        assert pd.api.types.is_integer_dtype(df.rrt_legs) and pd.api.types.is_float_dtype(df.rrt_time)
+        done = df[df.execution_time.notna()]
+        assert len(done) and ((done.rrt_time >= 0) & (done.rrt_time <= done.execution_time)).all()
+        assert ((done.rrt_legs == 0) == (done.rrt_time == 0)).all()
     assert pd.api.types.is_string_dtype(discretization.step_label)
     assert list(discretization.step_label.unique()) == ["π", "π/4"]
     np.testing.assert_allclose(discretization.step, np.pi / np.tile([1, 4], len(SIZES)))

@@ -158,6 +158,30 @@ def test_an_execution_time_outside_cites_the_same_configurations_and_both_metric
     assert "same configurations" not in why and "(65% apart)" in why
 
 
+def test_an_execution_time_outside_says_how_much_the_paper_leaves_for_its_planned_legs():
+    """Our max_joint_diff run at 50 holes takes 30.0 s, 6.0 s of it on 3 legs around an obstacle: the reason
+    splits it (24.0 s straight) and gives what the paper's 36.1 s leaves for its planned legs (hand-computed:
+    36.13 − 24.0 = 12.1 s). With our straight legs alone over the paper's total (41.0 − 1.0 = 40.0 > 36.1) it
+    says the configurations differ instead."""
+    ours = _ours_equal_to_the_paper()
+
+    def why(execution_time, rrt_time):
+        m = ours.metrics.assign(rrt_legs=0, rrt_time=0.0)
+        k = (m["n"] == 50) & (m["metric"] == "max_joint_diff")
+        m.loc[k, ["execution_time", "rrt_legs", "rrt_time"]] = execution_time, 3, rrt_time
+        df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, m, ours.discretization, ours.comparison))
+        (reason,) = df[df["within"] == "no"]["why"]
+        return reason
+
+    reason = why(30.0, 6.0)
+    assert reason.startswith("30.0 s vs 36.1 s (-17.0%): ours spends 24.0 s on straight legs and 6.0 s on 3 ")
+    assert "which leaves 12.1 s of the paper's total for the legs it had to plan (6.0 s in ours)" in reason
+    assert "below our straight legs alone" not in reason
+    reason = why(41.0, 1.0)
+    assert "ours spends 40.0 s on straight legs and 1.0 s on 3 around an obstacle" in reason
+    assert "below our straight legs alone, so its configurations differ" in reason and "leaves" not in reason
+
+
 def test_a_glkh_row_not_run_says_up_to_which_size_lkh_ran_and_what_it_took():
     """Without our GLKH rows above 50 holes, each of the paper's numbers there says why ours is missing: the
     largest size LKH ran at, our CPU times up to it (here the paper's own) and the paper's at that size."""

@@ -291,3 +291,25 @@ def test_robotsp_plus_rounds_alone_are_a_work_budget(monkeypatch, small):
     assert seen[0] == (None, 3) and np.array_equal(a.order, b.order) and a.cspace_cost == b.cspace_cost
     solve(None, problem=problem, method="robotsp_plus")
     assert seen[-1][1] is None and 0 < seen[-1][0] < plus.DEFAULT_TIME_LIMIT
+
+
+def test_a_sweep_row_counts_and_times_the_legs_around_an_obstacle(fake, small):
+    """With every leg into the first target slow (straight line blocked), a sweep's row has one leg around an
+    obstacle and its time is SLOW times that leg's straight duration (time_straight, independently); the
+    straight legs make up the rest of the execution time."""
+    from robotsp.experiments import _row
+
+    problem, sol = small
+    first = _layer_of(problem, sol.order[0])
+    fake.slow = staticmethod(lambda qa, qb: any(np.allclose(qb, q) for q in first))
+    done = step3.plan_motion(sol, problem, options=step3.Step3Options(rounds=0))
+    row = _row(done)
+    r, (home, q1) = problem.robot, done.path[:2]
+    want = time_straight(home, q1, r.velocity, r.acceleration).duration * SLOW
+    assert row["rrt_legs"] == 1 and [leg.index for leg in done.rrt_legs] == [0]
+    assert row["rrt_time"] == pytest.approx(want, rel=1e-9)
+    rest = sum(
+        time_straight(p, q, r.velocity, r.acceleration).duration
+        for p, q in zip(done.path[1:-1], done.path[2:])
+    )
+    assert row["execution_time"] - row["rrt_time"] == pytest.approx(rest, rel=1e-9)
