@@ -201,34 +201,67 @@ def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = Non
 #: where each study's rows are in our tables: (table, the column naming the paper's variant)
 _CASES = {"metric": ("metrics", "metric"), "discretization": ("discretization", "step_label"),
           "comparison": ("comparison", "method")}  # fmt: skip
+#: the columns of ``step3_split``
+SPLIT_COLUMNS = ["study", "variant", "n", "paper", "ours", "straight", "rrt_legs", "rrt_time", "beyond"]
 
 
-def _rrt_legs(study: str, variant: str, n: int, theirs: float, tables: Ours | None) -> str:
-    """Where our run's time goes: its straight legs and the legs around an obstacle (RRT-Connect). Where the
-    straight line is free both Step 3s make the same time-optimal move (OpenRAVE's BiRRT extends toward the
-    goal first), so the paper's total less our straight legs is what its planned legs would have taken on
-    our configurations."""
+def _split(study: str, variant: str, n: int, theirs: float, tables: Ours | None) -> dict | None:
+    """Our run's execution time split into its straight legs and its legs around an obstacle (RRT-Connect),
+    and what the paper's total leaves beyond our straight legs (``beyond``); None without our run."""
     if tables is None or study not in _CASES:
-        return ""
+        return None
     table, key = _CASES[study]
     df = getattr(tables, table)
     if df is None or not {"rrt_legs", "rrt_time"} <= set(df):
-        return ""
+        return None
     row = df[(df[key] == OUR_METHOD.get(variant, variant)) & (df["n"] == n)]
     if row.empty:
+        return None
+    total, planned = float(row["execution_time"].iloc[0]), float(row["rrt_time"].iloc[0])
+    if not (np.isfinite(total) and np.isfinite(planned)):
+        return None
+    straight = total - planned
+    values = (
+        study,
+        variant,
+        n,
+        theirs,
+        total,
+        straight,
+        int(row["rrt_legs"].iloc[0]),
+        planned,
+        theirs - straight,
+    )
+    return dict(zip(SPLIT_COLUMNS, values, strict=True))
+
+
+def step3_split(ours: Ours) -> pd.DataFrame:
+    """Every execution time of the paper's RoboTSP runs (metric, discretisation, comparison) beside our run's
+    split (``_split``): where the straight line is free both Step 3s make the same time-optimal move
+    (OpenRAVE's BiRRT extends toward the goal first), so ``beyond`` is what the paper's total spent on legs
+    it had to plan, against our ``rrt_time``, on our configurations."""
+    cells = [("metric", r.metric, r.n, r.execution_time) for r in paper.metrics().itertuples()]
+    cells += [
+        ("discretization", r.step_label, r.n, r.execution_time) for r in paper.discretization().itertuples()
+    ]
+    cells += [("comparison", r.method, r.n, r.execution_time) for r in paper.comparison().itertuples()
+              if r.method == "robotsp"]  # fmt: skip
+    split = [_split(study, variant, n, float(t), ours) for study, variant, n, t in cells if np.isfinite(t)]
+    return pd.DataFrame([s for s in split if s], columns=SPLIT_COLUMNS)
+
+
+def _rrt_legs(study: str, variant: str, n: int, theirs: float, tables: Ours | None) -> str:
+    """The reason's clause from our run's split (``step3_split``)."""
+    s = _split(study, variant, n, theirs, tables)
+    if s is None:
         return ""
-    k, planned = int(row["rrt_legs"].iloc[0]), float(row["rrt_time"].iloc[0])
-    straight = float(row["execution_time"].iloc[0]) - planned
-    if not (np.isfinite(planned) and np.isfinite(straight)):
-        return ""
-    legs = f"ours spends {straight:.1f} s on straight legs and {planned:.1f} s on {k} around an obstacle; "
-    rest = theirs - straight
-    if rest < 0:
+    legs = f"ours spends {s['straight']:.1f} s on straight legs and {s['rrt_time']:.1f} s on {s['rrt_legs']} "
+    legs += "around an obstacle; "
+    if s["beyond"] < 0:
         return f"{legs}the paper's total is below our straight legs alone, so its configurations differ; "
     return (
-        f"{legs}where the line is free both Step 3s make the same time-optimal move (OpenRAVE's BiRRT "
-        f"extends toward the goal first), which leaves {rest:.1f} s of the paper's total for the legs it had "
-        f"to plan ({planned:.1f} s in ours); "
+        f"{legs}the paper's total leaves {s['beyond']:.1f} s beyond our straight legs for the legs it had to "
+        f"plan ({s['rrt_time']:.1f} s in ours; see the Step 3 split); "
     )
 
 
@@ -332,8 +365,48 @@ def _fmt(v) -> str:
     return f"{v:.4g}"
 
 
-def markdown(df: pd.DataFrame, provenance_line: str = "") -> str:
-    """The report as Markdown: the summary, then one table per study (every number of the paper's file)."""
+def _split_section(df: pd.DataFrame, split: pd.DataFrame) -> list[str]:
+    """The report's Step 3 section: the execution times outside beside our runs' split (``step3_split``),
+    and how ``beyond`` compares with our legs around an obstacle there and where the times agree."""
+    judged = df[(df["quantity"] == "execution_time") & df["within"].isin(["yes", "no"])]
+    within = judged.set_index(["study", "variant", "n"])["within"]
+    keys = list(zip(split["study"], split["variant"], split["n"]))
+    split = split.assign(within=[within.get(k, "") for k in keys])
+    out, agree = split[split["within"] == "no"], split[split["within"] == "yes"]
+
+    def spread(v: pd.Series) -> str:
+        return f"{v.min():.1f}–{v.max():.1f} s (median {v.median():.1f})" if len(v) else "—"
+
+    faster = out[out["ours"] < out["paper"]]
+    lines = [
+        "",
+        "## Step 3 split",
+        "",
+        "Our RoboTSP runs split into straight legs and legs around an obstacle (RRT-Connect), every cell in "
+        "`data/results/reproduction_step3.csv`. Where the straight line is free both Step 3s make the same "
+        "time-optimal move (OpenRAVE's BiRRT extends toward the goal first), so *beyond*, the paper's total "
+        "less our straight legs, is what its Step 3 spent on the legs it had to plan, on our configurations.",
+        "",
+        f"Of the {len(out)} execution times outside their tolerance, ours is faster in {len(faster)}: there "
+        f"the paper's total leaves {spread(faster['beyond'])} beyond our straight legs, where our legs "
+        f"around an obstacle take {spread(faster['rrt_time'])}. In the {len(agree)} within, beyond is "
+        f"{spread(agree['beyond'])} and ours take {spread(agree['rrt_time'])}.",
+        "",
+        "| study | variant | n | paper (s) | ours (s) | ours: straight legs (s) | ours: legs around an "
+        "obstacle | ours: on those (s) | paper: beyond our straight legs (s) |",
+        "|---" * 9 + "|",
+    ]
+    for r in out.itertuples():
+        lines.append(
+            f"| {r.study} | {r.variant} | {r.n} | {r.paper:.1f} | {r.ours:.1f} | {r.straight:.1f} "
+            f"| {r.rrt_legs} | {r.rrt_time:.1f} | {r.beyond:.1f} |"
+        )
+    return lines
+
+
+def markdown(df: pd.DataFrame, provenance_line: str = "", split: pd.DataFrame | None = None) -> str:
+    """The report as Markdown: the summary, then one table per study (every number of the paper's file), and
+    with ``split`` (``step3_split``) the Step 3 section."""
     lines = [
         "# Reproduction report",
         "",
@@ -350,9 +423,7 @@ def markdown(df: pd.DataFrame, provenance_line: str = "") -> str:
         "RoboTSP took its Step 1 points from forward kinematics of IK solutions, bits we cannot reproduce: "
         "at 25 holes our RoboTSP visits the paper's own configurations (the same C-space cost), at larger "
         "sizes another of the tours those ties allow. An execution time outside its tolerance is split "
-        "into our straight legs and our legs around an obstacle (`rrt_legs`, `rrt_time` in the result "
-        "tables): where the straight line is free both Step 3s make the same time-optimal move, so the "
-        "paper's total less our straight legs is what its planner took for the legs it had to plan.",
+        "into our straight legs and our legs around an obstacle: see the Step 3 split at the end.",
         "",
     ]
     if provenance_line:
@@ -378,6 +449,8 @@ def markdown(df: pd.DataFrame, provenance_line: str = "") -> str:
                 f"| {r.quantity} | {r.variant} | {r.n} | {_fmt(r.paper)} | {_fmt(r.ours)} | {diff} "
                 f"| {r.within} | {r.why} |"
             )
+    if split is not None and len(split):
+        lines += _split_section(df, split)
     return "\n".join(lines) + "\n"
 
 
@@ -408,15 +481,15 @@ def figure(df: pd.DataFrame):
     return fig
 
 
-def write_markdown(df: pd.DataFrame, path) -> Path:
-    """Write the report's Markdown to ``path`` (naming the commit it was made at) and its provenance
-    sidecar beside it; return the path."""
+def write_markdown(df: pd.DataFrame, path, split: pd.DataFrame | None = None) -> Path:
+    """Write the report's Markdown (with ``split``, its Step 3 section) to ``path``, naming the commit it was
+    made at, and its provenance sidecar beside it; return the path."""
     from . import provenance
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     state = provenance.git_state()
     line = f"Made at commit `{state.commit or 'unknown'}`{' (uncommitted changes)' if state.dirty else ''}."
-    path.write_text(markdown(df, line), encoding="utf-8")
+    path.write_text(markdown(df, line, split), encoding="utf-8")
     provenance.write_sidecar(path)
     return path

@@ -36,6 +36,9 @@ COLUMNS: dict[str, dict[str, str]] = {
     "reproduction": {"study": "str", "quantity": "str", "variant": "str", "n": "int64", "paper": "float64",
                      "ours": "float64", "difference": "float64", "tolerance": "float64", "within": "str",
                      "why": "str"},
+    "reproduction_step3": {"study": "str", "variant": "str", "n": "int64", "paper": "float64",
+                           "ours": "float64", "straight": "float64", "rrt_legs": "int64",
+                           "rrt_time": "float64", "beyond": "float64"},
 }  # fmt: skip
 #: relative: equal tours summed in another order differ by rounding only
 GAP_TIE = 1e-12

@@ -158,6 +158,16 @@ def test_an_execution_time_outside_cites_the_same_configurations_and_both_metric
     assert "same configurations" not in why and "(65% apart)" in why
 
 
+def _with_legs(ours: reproduction.Ours, execution_time: float, rrt_time: float) -> reproduction.Ours:
+    """``ours`` with no leg around an obstacle anywhere, but our max_joint_diff run at 50 holes taking
+    ``execution_time``, ``rrt_time`` of it on 3 legs around an obstacle."""
+    m = ours.metrics.assign(rrt_legs=0, rrt_time=0.0)
+    k = (m["n"] == 50) & (m["metric"] == "max_joint_diff")
+    m.loc[k, ["execution_time", "rrt_legs", "rrt_time"]] = execution_time, 3, rrt_time
+    d, c = (t.assign(rrt_legs=0, rrt_time=0.0) for t in (ours.discretization, ours.comparison))
+    return reproduction.Ours(ours.tsp_solvers, m, d, c)
+
+
 def test_an_execution_time_outside_says_how_much_the_paper_leaves_for_its_planned_legs():
     """Our max_joint_diff run at 50 holes takes 30.0 s, 6.0 s of it on 3 legs around an obstacle: the reason
     splits it (24.0 s straight) and gives what the paper's 36.1 s leaves for its planned legs (hand-computed:
@@ -166,20 +176,43 @@ def test_an_execution_time_outside_says_how_much_the_paper_leaves_for_its_planne
     ours = _ours_equal_to_the_paper()
 
     def why(execution_time, rrt_time):
-        m = ours.metrics.assign(rrt_legs=0, rrt_time=0.0)
-        k = (m["n"] == 50) & (m["metric"] == "max_joint_diff")
-        m.loc[k, ["execution_time", "rrt_legs", "rrt_time"]] = execution_time, 3, rrt_time
-        df = reproduction.rows(reproduction.Ours(ours.tsp_solvers, m, ours.discretization, ours.comparison))
+        df = reproduction.rows(_with_legs(ours, execution_time, rrt_time))
         (reason,) = df[df["within"] == "no"]["why"]
         return reason
 
     reason = why(30.0, 6.0)
     assert reason.startswith("30.0 s vs 36.1 s (-17.0%): ours spends 24.0 s on straight legs and 6.0 s on 3 ")
-    assert "which leaves 12.1 s of the paper's total for the legs it had to plan (6.0 s in ours)" in reason
+    assert (
+        "the paper's total leaves 12.1 s beyond our straight legs for the legs it had to plan (6.0 s"
+        in reason
+    )
     assert "below our straight legs alone" not in reason
     reason = why(41.0, 1.0)
     assert "ours spends 40.0 s on straight legs and 1.0 s on 3 around an obstacle" in reason
     assert "below our straight legs alone, so its configurations differ" in reason and "leaves" not in reason
+
+
+def test_the_step3_split_has_every_finite_execution_time_and_the_report_its_section():
+    """The split has one row per finite execution time of the paper's RoboTSP runs (18 metric, 35
+    discretisation, 6 comparison); where ours equal the paper's with every leg straight, beyond is 0; our
+    one run outside gets its hand-computed split, and the report's section lists it alone and sums up."""
+    ours = _with_legs(_ours_equal_to_the_paper(), 30.0, 6.0)
+    split = reproduction.step3_split(ours)
+    assert len(split) == 18 + 35 + 6 and list(split.columns) == reproduction.SPLIT_COLUMNS
+    k = (split["study"] == "metric") & (split["variant"] == "max_joint_diff") & (split["n"] == 50)
+    row = split[k].iloc[0]
+    theirs = paper.value("metrics", 50, "max_joint_diff", "execution_time")
+    assert (row.straight, row.rrt_legs, row.rrt_time) == (24.0, 3, 6.0) and row.beyond == theirs - 24.0
+    assert (split[~k]["beyond"] == 0).all() and (split[~k]["straight"] == split[~k]["paper"]).all()
+    md = reproduction.markdown(reproduction.rows(ours), split=split)
+    section = md[md.index("## Step 3 split") :]
+    assert "| metric | max_joint_diff | 50 | 36.1 | 30.0 | 24.0 | 3 | 6.0 | 12.1 |" in section
+    assert section.count("\n| metric |") + section.count("\n| discretization |") == 1
+    assert (
+        "outside their tolerance, ours is faster in 1: there the paper's total leaves 12.1–12.1 s" in section
+    )
+    assert "In the 58 within, beyond is 0.0–0.0 s (median 0.0)" in section
+    assert "## Step 3 split" not in reproduction.markdown(reproduction.rows(ours))
 
 
 def test_a_glkh_row_not_run_says_up_to_which_size_lkh_ran_and_what_it_took():
