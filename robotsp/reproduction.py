@@ -237,9 +237,11 @@ def _split(study: str, variant: str, n: int, theirs: float, tables: Ours | None)
 
 def step3_split(ours: Ours) -> pd.DataFrame:
     """Every execution time of the paper's RoboTSP runs (metric, discretisation, comparison) beside our run's
-    split (``_split``): where the straight line is free both Step 3s make the same time-optimal move
-    (OpenRAVE's BiRRT extends toward the goal first), so ``beyond`` is what the paper's total spent on legs
-    it had to plan, against our ``rrt_time``, on our configurations."""
+    split (``_split``). Where the straight line is free both Step 3s start from the same move: OpenRAVE's
+    BiRRT extends toward the goal first, and its parabolic smoother times the line rest to rest at its
+    time-optimal speed (``DynamicPath::SetMilestones``), as ``time_straight`` does; its shortcuts may shave a
+    little off. So ``beyond`` is about what the paper's Step 3 spent on the legs it had to plan, against our
+    ``rrt_time``, on our configurations."""
     cells = [("metric", r.metric, r.n, r.execution_time) for r in paper.metrics().itertuples()]
     cells += [
         ("discretization", r.step_label, r.n, r.execution_time) for r in paper.discretization().itertuples()
@@ -383,9 +385,11 @@ def _split_section(df: pd.DataFrame, split: pd.DataFrame) -> list[str]:
         "## Step 3 split",
         "",
         "Our RoboTSP runs split into straight legs and legs around an obstacle (RRT-Connect), every cell in "
-        "`data/results/reproduction_step3.csv`. Where the straight line is free both Step 3s make the same "
-        "time-optimal move (OpenRAVE's BiRRT extends toward the goal first), so *beyond*, the paper's total "
-        "less our straight legs, is what its Step 3 spent on the legs it had to plan, on our configurations.",
+        "`data/results/reproduction_step3.csv`. Where the straight line is free both Step 3s start from the "
+        "same move: OpenRAVE's BiRRT extends toward the goal first, and its parabolic smoother times the "
+        "line rest to rest at its time-optimal speed, as ours does (its shortcuts may shave a little off). "
+        "So *beyond*, the paper's total less our straight legs, is about what its Step 3 spent on the legs "
+        "it had to plan, on our configurations.",
         "",
         f"Of the {len(out)} execution times outside their tolerance, ours is faster in {len(faster)}: there "
         f"the paper's total leaves {spread(faster['beyond'])} beyond our straight legs, where our legs "
