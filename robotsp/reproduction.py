@@ -17,6 +17,8 @@ import numpy as np
 import pandas as pd
 
 from . import paper
+from .results import COLUMNS as RESULT_COLUMNS
+from .results import load_results
 
 #: relative tolerance per (study, quantity); None: compared, not judged
 TOLERANCES: dict[tuple[str, str], float] = {
@@ -40,7 +42,8 @@ OUR_METHOD = {
 FAILURES_JUDGED = {("comparison", "execution_time", "tsp_cspace")}
 #: the tolerance of a failure-judged number
 FAILURE = -1.0
-COLUMNS = ["study", "quantity", "variant", "n", "paper", "ours", "difference", "tolerance", "within", "why"]
+#: the report's columns, as its result table declares them (``robotsp.results.COLUMNS``)
+COLUMNS = list(RESULT_COLUMNS["reproduction"])
 
 
 @dataclass(frozen=True)
@@ -57,8 +60,6 @@ class Ours:
 def load_ours(results_dir) -> Ours:
     """Our result tables from ``results_dir`` (``robotsp.results.load_results``); the planner seeds' table
     where it was written."""
-    from .results import load_results
-
     seeds = Path(results_dir) / "planner_seeds.csv"
     return Ours(
         *(load_results(n, results_dir) for n in ("tsp_solvers", "metrics", "discretization", "comparison")),
@@ -201,8 +202,8 @@ def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = Non
 #: where each study's rows are in our tables: (table, the column naming the paper's variant)
 _CASES = {"metric": ("metrics", "metric"), "discretization": ("discretization", "step_label"),
           "comparison": ("comparison", "method")}  # fmt: skip
-#: the columns of ``step3_split``
-SPLIT_COLUMNS = ["study", "variant", "n", "paper", "ours", "straight", "rrt_legs", "rrt_time", "beyond"]
+#: the columns of ``step3_split``, as its result table declares them
+SPLIT_COLUMNS = list(RESULT_COLUMNS["reproduction_step3"])
 
 
 def _split(study: str, variant: str, n: int, theirs: float, tables: Ours | None) -> dict | None:
