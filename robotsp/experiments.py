@@ -27,6 +27,7 @@ from .gtsp import LKH_EFFORT
 from .methods import METHODS, solve
 from .metrics import METRICS
 from .paper import DIVISORS, SIZES, step_label
+from .paper_step3 import paper_step3
 from .planning import PlanBudget
 from .problem import Problem, make_problem
 from .results import frame, gap
@@ -36,24 +37,19 @@ from .solution import Solution
 from .step3 import Step3Options, plan_motion
 from .tasks import Tasks, airbus_panel
 from .tsp import TSP_SOLVERS, solve_tsp
+from .validate import divisors as _check_divisors
 from .validate import integer, optional_positive, positive
+from .validate import n_jobs as _check_n_jobs
+from .validate import names as _check_names
 from .validate import seed as validate_seed
+from .validate import seeds as check_seeds
+from .validate import sizes as check_sizes
 
 __all__ = [
-    "DIVISORS",
-    "SIZES",
-    "anytime_benchmark",
-    "comparison_benchmark",
-    "discretization_benchmark",
-    "metric_benchmark",
-    "robots_benchmark",
-    "seed_benchmark",
-    "run_cases",
-    "Step3Run",
-    "SweepRun",
-    "subset",
-    "tsp_benchmark",
-]
+    "DIVISORS", "SIZES", "anytime_benchmark", "comparison_benchmark", "discretization_benchmark",
+    "metric_benchmark", "paper_step3_benchmark", "robots_benchmark", "seed_benchmark", "run_cases",
+    "Step3Run", "SweepRun", "subset", "tsp_benchmark",
+]  # fmt: skip
 
 
 # -------------------- running cases
@@ -123,11 +119,6 @@ def _guarded(fn, case: dict):
     except Exception as e:
         keep = {k: v for k, v in case.items() if isinstance(v, (str, Integral, Real, bool))}
         return {**keep, "note": f"{type(e).__name__}: {e}"}
-
-
-def _check_n_jobs(n_jobs) -> None:
-    if isinstance(n_jobs, bool) or not isinstance(n_jobs, Integral) or n_jobs == 0:
-        raise InputError(f"n_jobs must be a non-zero integer (-1 = all cores), got {n_jobs!r}")
 
 
 class SweepRun(TypedDict, total=False):
@@ -242,36 +233,7 @@ def _time(x) -> float:
 
 
 def _check_sizes(sizes, *, smallest: int = 1) -> tuple[int, ...]:
-    total = len(_panel())
-    sizes = tuple(sizes)
-    if not sizes:
-        raise InputError("sizes: no size given")
-    for n in sizes:
-        if isinstance(n, bool) or not isinstance(n, Integral) or not smallest <= n <= total:
-            raise InputError(f"sizes: {n!r} must be an integer number of holes in {smallest}..{total}")
-    return tuple(int(n) for n in sizes)
-
-
-def _check_names(names, registry, param: str) -> tuple[str, ...]:
-    names = (names,) if isinstance(names, str) else tuple(names)
-    if not names:
-        raise InputError(f"{param}: none given")
-    for name in names:
-        if name not in registry:
-            raise InputError(
-                f"{param}: unknown {registry.kind} {name!r}; choose from {', '.join(registry.names())}"
-            )
-    return names
-
-
-def _check_divisors(divisors) -> tuple[int, ...]:
-    divisors = tuple(divisors)
-    if not divisors:
-        raise InputError("divisors: none given")
-    for d in divisors:
-        if isinstance(d, bool) or not isinstance(d, Integral) or d < 1:
-            raise InputError(f"divisors: {d!r} must be a positive integer (step = π / divisor)")
-    return tuple(int(d) for d in divisors)
+    return check_sizes(sizes, len(_panel()), smallest=smallest)
 
 
 # -------------------- Step 1: TSP
@@ -407,13 +369,47 @@ def seed_benchmark(
     randomness changes): n, robot, seed, cspace_cost, execution_time, cpu_time (total, s), failures. Seed 0
     is the metric and comparison sweeps' own run."""
     sizes = _check_sizes(sizes)
-    seeds = [validate_seed(k) for k in seeds]
-    if not seeds:
-        raise InputError("seeds: none given")
+    seeds = check_seeds(seeds)
     step_size = positive(step_size, "step_size")
     settings, sweep = _step3_run(run)
     cases = _grid({"n": sizes, "seed": seeds}, step_size=step_size, **settings)
     return _sweep(_seed_case, cases, "planner_seeds", sweep)
+
+
+# -------------------- the paper's Step 3
+
+
+def _paper_step3_case(n: int, metric: str, divisor: int, seeds: tuple, robot: str, tsp: str) -> list[dict]:
+    """RoboTSP's Steps 1–2 on the n-hole subset at π / divisor, then the paper's Step 3 per planner seed."""
+    problem, arm = _setup(n, 0, np.pi / divisor, robot, metric)
+    sol = solve(problem.tasks, problem=problem, tsp=tsp)
+    fields = {"n": n, "robot": robot, "metric": metric, "divisor": divisor, "cspace_cost": sol.cspace_cost}
+    return [{**fields, "seed": s, "execution_time": r.execution_time, "around": r.around,
+             "around_time": r.around_time, "failures": r.failures,
+             "note": f"{r.failures} leg(s) not found" if r.failures else ""}
+            for s, r in zip(seeds, paper_step3(sol, arm, seeds=seeds))]  # fmt: skip
+
+
+def paper_step3_benchmark(
+    sizes: Sequence[int] = SIZES,
+    metrics: Sequence[str] = ("euclidean", "max_joint_diff", "linear"),
+    divisors: Sequence[int] = DIVISORS,
+    *,
+    seeds: Sequence[int] = range(5),
+    robot: str = DEFAULT_ROBOT,
+    tsp: str = "two_opt",
+    **run: Unpack[SweepRun],
+) -> pd.DataFrame:
+    """RoboTSP with the paper's own Step 3 (``robotsp.paper_step3``: no time limit, it counts iterations) per
+    planner seed, on the configurations Step 2 chose: every metric at π/4 and every step π / divisor with
+    max_joint_diff. Rows: ``results.COLUMNS["paper_step3"]``; execution_time inf where a leg was not found."""
+    sizes, metrics = _check_sizes(sizes), _check_names(metrics, METRICS, "metrics")
+    divisors, seeds = _check_divisors(divisors), check_seeds(seeds)
+    ROBOTS.get(robot), TSP_SOLVERS.get(tsp)
+    pairs = dict.fromkeys([(m, 4) for m in metrics] + [("max_joint_diff", d) for d in divisors])
+    cases = [{"n": n, "metric": m, "divisor": d, "seeds": seeds, "robot": robot, "tsp": tsp} for m, d in pairs
+             for n in sizes]  # fmt: skip
+    return _sweep(_paper_step3_case, cases, "paper_step3", run)
 
 
 # -------------------- discretisation

@@ -91,7 +91,7 @@ def densify(qa, qb, n: int) -> np.ndarray:
     return Q
 
 
-def _any_collision(Q: np.ndarray, in_collision_batch: CollisionBatch) -> bool:
+def any_collision(Q: np.ndarray, in_collision_batch: CollisionBatch) -> bool:
     """True if any row of Q collides; coarse subset first so a blocked line is rejected cheaply."""
     if len(Q) > 4 * COARSE_STRIDE:
         coarse = np.zeros(len(Q), dtype=bool)
@@ -109,7 +109,7 @@ def straight_line_free(
     """True if every configuration on the line qa -> qb, checked so that no robot point moves more
     than ``max_displacement`` between checks (endpoints included), is collision-free."""
     n = interpolation_steps(qa, qb, weights, max_displacement)
-    return not _any_collision(densify(qa, qb, n), in_collision_batch)
+    return not any_collision(densify(qa, qb, n), in_collision_batch)
 
 
 # --------------------------------------------------------------------------- shortcutting

@@ -3,9 +3,12 @@ tables of ``make figures``), the difference, whether it is within the tolerance 
 that is not, why — a sentence with the evidence from our own results.
 
 Tolerances are stated per quantity (``TOLERANCES``); a quantity without one (CPU times on another machine
-and implementation, the baselines' tours) is shown for comparison only. RoboTSP's execution time in the
-comparison is the median over the planner seeds of ``planner_seeds`` where it ran several at that size, and
-the row says so."""
+and implementation, the baselines' tours) is shown for comparison only. RoboTSP's execution times are judged
+with the paper's own Step 3 (``robotsp.paper_step3``: OpenRAVE's BiRRT and parabolic smoothing as the
+paper's script ran them), the median over its planner seeds, where that table was written; robotsp's own
+Step 3 is shown beside them (``execution_time:our_step3``), compared, not judged. Without that table the
+judged time is our own Step 3's: in the comparison the median over the planner seeds of ``planner_seeds``
+where it ran several at that size, and the row says so."""
 
 from __future__ import annotations
 
@@ -55,15 +58,20 @@ class Ours:
     discretization: pd.DataFrame
     comparison: pd.DataFrame
     planner_seeds: pd.DataFrame | None = None  # RoboTSP once per planner seed (``seed_benchmark``)
+    paper_step3: pd.DataFrame | None = None  # RoboTSP with the paper's Step 3 (``paper_step3_benchmark``)
 
 
 def load_ours(results_dir) -> Ours:
-    """Our result tables from ``results_dir`` (``robotsp.results.load_results``); the planner seeds' table
-    where it was written."""
-    seeds = Path(results_dir) / "planner_seeds.csv"
+    """Our result tables from ``results_dir`` (``robotsp.results.load_results``); the planner seeds' and the
+    paper's Step 3 tables where they were written."""
+
+    def optional(name: str) -> pd.DataFrame | None:
+        return load_results(name, results_dir) if (Path(results_dir) / f"{name}.csv").is_file() else None
+
     return Ours(
         *(load_results(n, results_dir) for n in ("tsp_solvers", "metrics", "discretization", "comparison")),
-        planner_seeds=load_results("planner_seeds", results_dir) if seeds.is_file() else None,
+        planner_seeds=optional("planner_seeds"),
+        paper_step3=optional("paper_step3"),
     )
 
 
@@ -93,6 +101,35 @@ def _seed_median(ours: Ours, n: int) -> tuple[float, str] | None:
     if len(t) < 2:
         return None
     return float(np.median(t)), f"ours: the median of {len(t)} planner seeds ({t.min():.1f}–{t.max():.1f} s)"
+
+
+#: the quantity of robotsp's own Step 3 execution times where the paper's Step 3 is the one judged
+OUR_STEP3 = "execution_time:our_step3"
+#: (metric, free-DoF step) of the RoboTSP run behind each study's execution times
+_RUNS = {"metric": lambda v: (v, "π/4"), "discretization": lambda v: ("max_joint_diff", v),
+         "comparison": lambda v: ("max_joint_diff", "π/4")}  # fmt: skip
+
+
+def _paper_step3_runs(ours: Ours | None, study: str, variant: str, n: int) -> np.ndarray | None:
+    """Execution times (s, inf where a leg was not found) of our RoboTSP run behind a study's cell under the
+    paper's Step 3, one per planner seed; None where that table or the cell is missing."""
+    t = None if ours is None else ours.paper_step3
+    if t is None or not len(t) or study not in _RUNS or (study == "comparison" and variant != "robotsp"):
+        return None
+    metric, step = _RUNS[study](variant)
+    x = t.loc[(t["metric"] == metric) & (t["step_label"] == step) & (t["n"] == n), "execution_time"]
+    return x.astype(float).fillna(np.inf).to_numpy() if len(x) else None
+
+
+def _paper_step3_note(x: np.ndarray) -> str:
+    ok = x[np.isfinite(x)]
+    spread = f"{ok.min():.1f}–{ok.max():.1f} s" if len(ok) else "none finished"
+    failed = len(x) - len(ok)
+    failed = f"; {failed} with a leg BiRRT did not find, counted as infinite" if failed else ""
+    return (
+        f"ours: RoboTSP with the paper's Step 3 (OpenRAVE's BiRRT and parabolic smoothing, "
+        f"robotsp.paper_step3), the median of {len(x)} planner seeds ({spread}{failed})"
+    )
 
 
 def _row(study, quantity, variant, n, theirs, ours, why_fn, note: str = "") -> dict:
@@ -130,22 +167,44 @@ def rows(ours: Ours, why_fn=None) -> pd.DataFrame:
                 _row("tsp", f"{q}:{r.solver}" if q == "cost" else q, r.solver, r.n, getattr(r, q), v, why_fn)
             )
     for r in paper.metrics().itertuples():
-        for q in ("cpu_time", "execution_time"):
-            out.append(_row("metric", q, r.metric, r.n, getattr(r, q),
-                            _lookup(metrics, r.metric, r.n, q), why_fn))  # fmt: skip
+        cpu = _lookup(metrics, r.metric, r.n, "cpu_time")
+        out.append(_row("metric", "cpu_time", r.metric, r.n, r.cpu_time, cpu, why_fn))
+        own = _lookup(metrics, r.metric, r.n, "execution_time")
+        out += _execution_rows(ours, "metric", r.metric, r.n, r.execution_time, own, "", why_fn)
     for r in paper.discretization().itertuples():
-        for q in ("num_configurations", "cpu_time", "execution_time"):
+        for q in ("num_configurations", "cpu_time"):
             v = _lookup(discretization, r.step_label, r.n, q)
             v = v + paper.HOME_NODES if q == "num_configurations" else v
             out.append(_row("discretization", q, r.step_label, r.n, float(getattr(r, q)), v, why_fn))
+        own = _lookup(discretization, r.step_label, r.n, "execution_time")
+        out += _execution_rows(ours, "discretization", r.step_label, r.n, r.execution_time, own, "", why_fn)
     for r in paper.comparison().itertuples():
         for q in ("cpu_time", "cspace_cost", "execution_time"):
             v = _lookup(comparison, OUR_METHOD[r.method], r.n, q)
             median = _seed_median(ours, r.n) if (r.method, q) == ("robotsp", "execution_time") else None
             v, note = median if median else (v, _not_run(ours, r.method, r.n) if np.isnan(v) else "")
-            out.append(_row("comparison", q, r.method, r.n, getattr(r, q), v, why_fn, note))
+            if q == "execution_time":
+                out += _execution_rows(ours, "comparison", r.method, r.n, r.execution_time, v, note, why_fn)
+            else:
+                out.append(_row("comparison", q, r.method, r.n, getattr(r, q), v, why_fn, note))
     df = pd.DataFrame(out, columns=COLUMNS)
     return df
+
+
+def _execution_rows(ours: Ours, study, variant, n, theirs, own: float, note: str, why_fn) -> list[dict]:
+    """A RoboTSP execution time of the paper's: judged against ours with the paper's Step 3 where that was run
+    (the median of its planner seeds), our own Step 3's time beside it, compared, not judged; else judged
+    against our own Step 3's."""
+    runs = _paper_step3_runs(ours, study, variant, n)
+    if runs is None:
+        return [_row(study, "execution_time", variant, n, theirs, own, why_fn, note)]
+    split = _rrt_legs(study, variant, n, float(theirs), ours).removesuffix("; ")
+    own_note = "; ".join(w for w in (note, "robotsp's own Step 3", split) if w)
+    return [
+        _row(study, "execution_time", variant, n, theirs, float(np.median(runs)), why_fn,
+             _paper_step3_note(runs)),
+        _row(study, OUR_STEP3, variant, n, theirs, own, why_fn, own_note),
+    ]  # fmt: skip
 
 
 def _not_run(ours: Ours, method: str, n: int) -> str:
@@ -170,6 +229,15 @@ def _not_run(ours: Ours, method: str, n: int) -> str:
 def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = None) -> str:
     """Why a number is outside its tolerance: one sentence naming the cause and the evidence (from our
     result ``tables`` and the paper's file where they hold it)."""
+    runs = _paper_step3_runs(tables, study, variant, n) if quantity == "execution_time" else None
+    if runs is not None and np.isfinite(ours) != np.isfinite(theirs):
+        failed = int(np.sum(~np.isfinite(runs)))
+        return (
+            f"the paper's run {'failed' if np.isfinite(ours) else 'completed'} at {n} holes; under the same "
+            f"Step 3 {failed} of our {len(runs)} planner seeds had a leg BiRRT did not find (within its 100 "
+            f"iterations, both ways), so the median is {'finite' if np.isfinite(ours) else 'infinite'}: the "
+            "paper's number is one run of a random planner"
+        )
     if not np.isfinite(ours) and np.isfinite(theirs):
         return f"ours did not run or failed at {n} holes (see the result table's note) where the paper's ran"
     if np.isnan(ours):
@@ -185,6 +253,11 @@ def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = Non
             f"{ours:.0f} vs {theirs:.0f} ({d:+.1%}): the collision checkers differ (ours: coal on the DAE's "
             "link meshes; the paper's: OpenRAVE's on the same meshes)"
         )
+    if runs is not None:
+        return (
+            f"{ours:.1f} s vs {theirs:.1f} s ({d:+.1%}): {_against_seeds(runs, theirs)}; the paper's number "
+            f"is one run of a random planner{_paper_metric_runs(n)}"
+        )
     if quantity == "execution_time":
         return (
             f"{ours:.1f} s vs {theirs:.1f} s ({d:+.1%}): "
@@ -197,6 +270,20 @@ def explain(study, quantity, variant, n, theirs, ours, tables: Ours | None = Non
     if quantity.startswith("cspace_cost"):
         return f"{ours:.2f} vs {theirs:.2f} ({d:+.1%}): {_tour_evidence(n, ours, theirs, tables)}"
     return f"{ours:.4g} vs {theirs:.4g} ({d:+.1%})"
+
+
+def _against_seeds(runs: np.ndarray, theirs: float) -> str:
+    """Where the paper's single run falls among our planner seeds' runs of the same Step 3."""
+    ok = runs[np.isfinite(runs)]
+    if not len(ok):
+        return "none of our planner seeds completed every leg"
+    if theirs > ok.max():
+        where = f"above all {len(runs)} of our planner seeds ({ok.max():.1f} s the slowest that finished)"
+    elif theirs < ok.min():
+        where = f"below all {len(runs)} of our planner seeds ({ok.min():.1f} s the fastest)"
+    else:
+        where = f"within the range of our {len(runs)} planner seeds ({ok.min():.1f}–{ok.max():.1f} s)"
+    return f"the paper's run lies {where}"
 
 
 #: where each study's rows are in our tables: (table, the column naming the paper's variant)
@@ -222,17 +309,8 @@ def _split(study: str, variant: str, n: int, theirs: float, tables: Ours | None)
     if not (np.isfinite(total) and np.isfinite(planned)):
         return None
     straight = total - planned
-    values = (
-        study,
-        variant,
-        n,
-        theirs,
-        total,
-        straight,
-        int(row["rrt_legs"].iloc[0]),
-        planned,
-        theirs - straight,
-    )
+    values = (study, variant, n, theirs, total, straight, int(row["rrt_legs"].iloc[0]), planned,
+              theirs - straight)  # fmt: skip
     return dict(zip(SPLIT_COLUMNS, values, strict=True))
 
 
@@ -371,8 +449,14 @@ def _fmt(v) -> str:
 def _split_section(df: pd.DataFrame, split: pd.DataFrame) -> list[str]:
     """The report's Step 3 section: the execution times outside beside our runs' split (``step3_split``),
     and how ``beyond`` compares with our legs around an obstacle there and where the times agree."""
-    judged = df[(df["quantity"] == "execution_time") & df["within"].isin(["yes", "no"])]
-    within = judged.set_index(["study", "variant", "n"])["within"]
+    own = df[df["quantity"] == OUR_STEP3]
+    if len(own):  # the paper's Step 3 is the one judged: our own Step 3's times against the same tolerance
+        tol = TOLERANCES[("metric", "execution_time")]
+        verdict = [("yes" if abs(d) <= tol else "no") if np.isfinite(d) else "" for d in own["difference"]]
+        within = pd.Series(verdict, index=pd.MultiIndex.from_frame(own[["study", "variant", "n"]]))
+    else:
+        judged = df[(df["quantity"] == "execution_time") & df["within"].isin(["yes", "no"])]
+        within = judged.set_index(["study", "variant", "n"])["within"]
     keys = list(zip(split["study"], split["variant"], split["n"]))
     split = split.assign(within=[within.get(k, "") for k in keys])
     out, agree = split[split["within"] == "no"], split[split["within"] == "yes"]
@@ -392,7 +476,8 @@ def _split_section(df: pd.DataFrame, split: pd.DataFrame) -> list[str]:
         "So *beyond*, the paper's total less our straight legs, is about what its Step 3 spent on the legs "
         "it had to plan, on our configurations.",
         "",
-        f"Of the {len(out)} execution times outside their tolerance, ours is faster in {len(faster)}: there "
+        f"Of the {len(out)} execution times of our own Step 3 outside their tolerance, ours is faster in "
+        f"{len(faster)}: there "
         f"the paper's total leaves {spread(faster['beyond'])} beyond our straight legs, where our legs "
         f"around an obstacle take {spread(faster['rrt_time'])}. In the {len(agree)} within, beyond is "
         f"{spread(agree['beyond'])} and ours take {spread(agree['rrt_time'])}.",
@@ -409,6 +494,20 @@ def _split_section(df: pd.DataFrame, split: pd.DataFrame) -> list[str]:
     return lines
 
 
+_JUDGED_TIMES = (
+    "RoboTSP's execution times are judged with the paper's own Step 3, re-implemented "
+    "(`robotsp.paper_step3`: OpenRAVE's BiRRT with the paper's 100 iterations, both ways, the faster kept, "
+    "then 30 iterations of its parabolic smoother), on the configurations our Steps 1–2 chose, the median "
+    "over its planner seeds (`data/results/paper_step3.csv`), as each row says; robotsp's own Step 3 (the "
+    "straight line where it is free, else RRT-Connect, timed by TOPP-RA, and planner-aware sequencing) "
+    "follows each as `execution_time:our_step3`, compared, not judged."
+)
+_OWN_TIMES = (
+    "Where RoboTSP ran once per planner seed (`data/results/planner_seeds.csv`), its comparison execution "
+    "time is the median, as its row says."
+)
+
+
 def markdown(df: pd.DataFrame, provenance_line: str = "", split: pd.DataFrame | None = None) -> str:
     """The report as Markdown: the summary, then one table per study (every number of the paper's file), and
     with ``split`` (``step3_split``) the Step 3 section."""
@@ -420,15 +519,15 @@ def markdown(df: pd.DataFrame, provenance_line: str = "", split: pd.DataFrame | 
         "figures`. Subsets: the authors' own draws (`robotsp.paper.subsets`); the TSP study uses the first n "
         "holes as the paper did. Configuration counts compare the paper's Step 2 graph nodes, which count "
         "the home twice, with ours plus those two. A blank *within* is a number compared, not judged (CPU "
-        "times on another machine and implementation; the baselines). Where RoboTSP ran once per planner "
-        "seed (`data/results/planner_seeds.csv`), its comparison execution time is the median, as its row "
-        "says. Step 1 of RoboTSP and of TSP in C-space is the paper's own 2-opt (`paper_two_opt`), which "
+        "times on another machine and implementation; the baselines). "
+        f"{_JUDGED_TIMES if (df['quantity'] == OUR_STEP3).any() else _OWN_TIMES} "
+        "Step 1 of RoboTSP and of TSP in C-space is the paper's own 2-opt (`paper_two_opt`), which "
         "ends on the file's six TSP-study tours from the file's own hole positions. It breaks exact ties "
         "between equal lengths (the holes lie on a grid) by the coordinates' last bits, and the paper's "
         "RoboTSP took its Step 1 points from forward kinematics of IK solutions, bits we cannot reproduce: "
         "at 25 holes our RoboTSP visits the paper's own configurations (the same C-space cost), at larger "
-        "sizes another of the tours those ties allow. An execution time outside its tolerance is split "
-        "into our straight legs and our legs around an obstacle: see the Step 3 split at the end.",
+        "sizes another of the tours those ties allow. Our own Step 3's times are split into straight legs "
+        "and legs around an obstacle: see the Step 3 split at the end.",
         "",
     ]
     if provenance_line:

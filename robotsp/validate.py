@@ -144,3 +144,52 @@ def index(value, name: str, n: int) -> int:
     if isinstance(value, bool) or not isinstance(value, (Integral, np.integer)) or not 0 <= value < n:
         raise InputError(f"{name} {value!r} is out of range 0..{n - 1}")
     return int(value)
+
+
+def sizes(values, total: int, *, smallest: int = 1) -> tuple[int, ...]:
+    """Target counts, at least one, each a whole number in smallest … total."""
+    values = tuple(values)
+    if not values:
+        raise InputError("sizes: no size given")
+    for n in values:
+        if isinstance(n, bool) or not isinstance(n, Integral) or not smallest <= n <= total:
+            raise InputError(f"sizes: {n!r} must be an integer number of holes in {smallest}..{total}")
+    return tuple(int(n) for n in values)
+
+
+def names(values, registry, param: str) -> tuple[str, ...]:
+    """One name or several, at least one, each of a member of ``registry`` (its ``kind`` and ``names()``)."""
+    values = (values,) if isinstance(values, str) else tuple(values)
+    if not values:
+        raise InputError(f"{param}: none given")
+    for name in values:
+        if name not in registry:
+            raise InputError(
+                f"{param}: unknown {registry.kind} {name!r}; choose from {', '.join(registry.names())}"
+            )
+    return values
+
+
+def divisors(values) -> tuple[int, ...]:
+    """Free-DoF step divisors (step = π / divisor), at least one, each a positive integer."""
+    values = tuple(values)
+    if not values:
+        raise InputError("divisors: none given")
+    for d in values:
+        if isinstance(d, bool) or not isinstance(d, Integral) or d < 1:
+            raise InputError(f"divisors: {d!r} must be a positive integer (step = π / divisor)")
+    return tuple(int(d) for d in values)
+
+
+def seeds(values) -> tuple[int, ...]:
+    """Random seeds, at least one (see ``seed``)."""
+    values = tuple(seed(k) for k in values)
+    if not values:
+        raise InputError("seeds: none given")
+    return values
+
+
+def n_jobs(value) -> None:
+    """Worker processes: a non-zero integer (-1: all cores)."""
+    if isinstance(value, bool) or not isinstance(value, Integral) or value == 0:
+        raise InputError(f"n_jobs must be a non-zero integer (-1 = all cores), got {value!r}")

@@ -325,6 +325,10 @@ def test_relative_results_dirs_are_under_the_project_root(tmp_path, monkeypatch,
         (lambda: ex.seed_benchmark((5,), ()), "seeds"),
         (lambda: ex.seed_benchmark((5,), (0, -1)), "seed"),
         (lambda: ex.seed_benchmark((5,), plan_time=-1), "plan_time"),
+        (lambda: ex.paper_step3_benchmark((5,), seeds=()), "seeds"),
+        (lambda: ex.paper_step3_benchmark((5,), ("linear", "l1")), "metrics"),
+        (lambda: ex.paper_step3_benchmark((5,), divisors=(0,)), "divisors"),
+        (lambda: ex.paper_step3_benchmark((5,), plan_time=1.0), "plan_time"),
         (lambda: ex.metric_benchmark((5,), robot="r2d2"), "r2d2"),
         (lambda: ex.anytime_benchmark((5,), robot="r2d2"), "r2d2"),
         (lambda: ex.discretization_benchmark((5,), n_job=2), "n_job"),
@@ -370,3 +374,18 @@ def test_run_cases_starts_the_largest_cases_first():
     df = ex.run_cases(_record, cases, progress=False)
     assert _STARTED == [(5, 12), (50, 1), (20, 2), (5, 1)]
     assert list(zip(df.n, df.divisor)) == [(c["n"], c["divisor"]) for c in cases]
+
+
+def test_the_papers_step3_sweep_follows_its_columns_and_shares_what_no_seed_changes():
+    """RoboTSP's Steps 1–2, then the paper's Step 3 per planner seed: the table's columns, one row per seed,
+    the same configurations (C-space cost) for every seed, and the same time for every seed wherever no leg
+    went around an obstacle (nothing random is left)."""
+    df = ex.paper_step3_benchmark((5, 8), ("max_joint_diff",), (4,), seeds=(0, 1), robot=ROBOT, tsp=TSP,
+                                  progress=False)  # fmt: skip
+    assert list(df.columns) == list(results.COLUMNS["paper_step3"])
+    assert df.seed.tolist() == [0, 1, 0, 1] and (df.step_label == "π/4").all() and (df.note == "").all()
+    for _, g in df.groupby("n"):
+        assert g.cspace_cost.nunique() == 1 and np.isfinite(g.execution_time).all()
+        assert ((g.around_time >= 0) & (g.around_time < g.execution_time)).all()
+        if (g.around == 0).all():
+            assert g.execution_time.nunique() == 1

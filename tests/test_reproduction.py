@@ -68,8 +68,9 @@ def test_markdown_has_every_number_and_the_summary():
 
 
 def test_the_notebook_writes_the_report_from_result_tables(tmp_path):
-    """notebooks/07_reproduction reads the four studies' tables and writes reproduction.csv (every number),
-    reproduction.md with its sidecar, and the overview figure."""
+    """notebooks/07_reproduction (told not to run the paper's Step 3: its committed table is read where there
+    is one) reads the studies' tables and writes reproduction.csv (every number), reproduction.md with its
+    sidecar, and the overview figure."""
     import shutil
 
     papermill = pytest.importorskip("papermill")
@@ -78,18 +79,20 @@ def test_the_notebook_writes_the_report_from_result_tables(tmp_path):
     root = project_root()
     results, figures = tmp_path / "results", tmp_path / "figures"
     results.mkdir()
-    for name in ("tsp_solvers", "metrics", "discretization", "comparison"):
-        shutil.copy(root / "data" / "results" / f"{name}.csv", results)
+    for name in ("tsp_solvers", "metrics", "discretization", "comparison", "paper_step3"):
+        if name != "paper_step3" or (root / "data" / "results" / f"{name}.csv").is_file():
+            shutil.copy(root / "data" / "results" / f"{name}.csv", results)
     papermill.execute_notebook(
         str(root / "notebooks" / "07_reproduction.ipynb"),
         str(tmp_path / "out.ipynb"),
         kernel_name="python3",
-        parameters={"results_dir": str(results), "figures_dir": str(figures)},
+        parameters={"results_dir": str(results), "figures_dir": str(figures), "run": False},
         cwd=str(root),
         progress_bar=False,
     )
     table = pd.read_csv(results / "reproduction.csv")
-    assert len(table) == len(reproduction.rows(_ours_equal_to_the_paper()))
+    assert len(table) == len(reproduction.rows(reproduction.load_ours(results)))
+    assert len(table) >= len(reproduction.rows(_ours_equal_to_the_paper()))
     md = (figures / "reproduction.md").read_text(encoding="utf-8")
     assert md.startswith("# Reproduction report") and (figures / "reproduction.json").is_file()
     assert (figures / "reproduction.png").stat().st_size > 1000
@@ -246,3 +249,71 @@ def test_the_figure_bands_each_panel_by_its_numeric_tolerance_and_names_it():
     bands = {ax.get_title(): [p.get_height() for p in ax.patches] for ax in fig.axes}
     assert bands["comparison: execution_time"] == [pytest.approx(20.0)]
     assert bands["discretization: num_configurations"] == [pytest.approx(2.0)]
+
+
+def _paper_step3_table(factors=(0.9, 0.97, 1.0, 1.02, 1.2)) -> pd.DataFrame:
+    """Five planner seeds of RoboTSP with the paper's Step 3 for every metric at π/4 and every step with
+    max_joint_diff, each the paper's own number times a factor (the metric study's where both have one)."""
+    m, d = paper.metrics(), paper.discretization()
+    cells = [(r.metric, "π/4", r.n, r.execution_time) for r in m.itertuples()]
+    cells += [("max_joint_diff", r.step_label, r.n, r.execution_time) for r in d.itertuples()
+              if r.step_label != "π/4"]  # fmt: skip
+    return pd.DataFrame(
+        [
+            {"n": n, "metric": metric, "step_label": step, "seed": k, "execution_time": t * f}
+            for metric, step, n, t in cells
+            for k, f in enumerate(factors)
+        ]  # fmt: skip
+    )
+
+
+def test_with_the_papers_step3_run_its_median_is_judged_and_our_own_step3_is_shown_beside_it():
+    """With RoboTSP run under the paper's Step 3 (five seeds, the middle one the paper's own number), every
+    metric-study execution time is judged on their median (within, stated as such), and our own Step 3's
+    time follows as a row compared, not judged; one row more per RoboTSP execution time of the paper's
+    (18 metric, 36 discretisation, 6 comparison)."""
+    base = _ours_equal_to_the_paper()
+    ours = reproduction.Ours(base.tsp_solvers, base.metrics, base.discretization, base.comparison,
+                             paper_step3=_paper_step3_table())  # fmt: skip
+    df = reproduction.rows(ours)
+    assert len(df) == len(reproduction.rows(base)) + 18 + 36 + 6
+    judged = df[(df["study"] == "metric") & (df["quantity"] == "execution_time")]
+    assert (judged["within"] == "yes").all() and len(judged) == 18
+    assert judged["why"].str.startswith("ours: RoboTSP with the paper's Step 3").all()
+    assert judged["why"].str.contains("the median of 5 planner seeds").all()
+    own = df[df["quantity"] == reproduction.OUR_STEP3]
+    assert len(own) == 60 and (own["within"] == "").all() and own["why"].str.contains("own Step 3").all()
+    m = base.metrics
+    assert own[own["study"] == "metric"]["ours"].tolist() == pytest.approx(m["execution_time"].tolist())
+
+
+def test_a_papers_step3_median_outside_says_where_the_papers_run_falls_among_our_seeds():
+    """Seeds at 0.5, 0.6, 0.7, 0.8 and a failed one (infinite) times the paper's number: the median is 0.7 of
+    it (hand-computed: the middle of five, inf the largest), outside ±10 %, and the paper's run lies above all
+    five; the note counts the failed seed."""
+    base = _ours_equal_to_the_paper()
+    table = _paper_step3_table((0.5, 0.6, 0.7, 0.8, np.inf))
+    ours = reproduction.Ours(base.tsp_solvers, base.metrics, base.discretization, base.comparison,
+                             paper_step3=table)  # fmt: skip
+    df = reproduction.rows(ours)
+    row = df[(df["study"] == "metric") & (df["quantity"] == "execution_time") & (df["n"] == 50)
+             & (df["variant"] == "euclidean")].iloc[0]  # fmt: skip
+    theirs = paper.value("metrics", 50, "euclidean", "execution_time")
+    assert row["ours"] == pytest.approx(0.7 * theirs) and row["within"] == "no"
+    assert "1 with a leg BiRRT did not find, counted as infinite" in row["why"]
+    assert f"the paper's run lies above all 5 of our planner seeds ({0.8 * theirs:.1f} s" in row["why"]
+
+
+def test_a_failed_paper_run_beside_a_finite_median_counts_our_failed_seeds():
+    """The paper's π run at 150 holes failed (inf in its file); with one of our five seeds failing there too,
+    the median is finite: outside, and the reason counts the failed seed."""
+    base = _ours_equal_to_the_paper()
+    table = _paper_step3_table()
+    at = (table["step_label"] == "π") & (table["n"] == 150)
+    table.loc[at, "execution_time"] = [60.0, 61.0, np.inf, 62.0, 63.0]
+    ours = reproduction.Ours(base.tsp_solvers, base.metrics, base.discretization, base.comparison,
+                             paper_step3=table)  # fmt: skip
+    df = reproduction.rows(ours)
+    (row,) = df[(df["quantity"] == "execution_time") & (df["variant"] == "π") & (df["n"] == 150)].itertuples()
+    assert not np.isfinite(row.paper) and row.ours == 62.0 and row.within == "no"
+    assert "the paper's run failed at 150 holes; under the same Step 3 1 of our 5 planner seeds" in row.why
