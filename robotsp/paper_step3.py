@@ -104,31 +104,32 @@ class PaperPlanner:
 
     def one_way(
         self, qa, qb, rng: np.random.Generator, iterations: int, smoothing: int
-    ) -> DynamicPath | None:
-        """BiRRT's path qa → qb, timed through its corners and smoothed; None if BiRRT found none."""
+    ) -> tuple[DynamicPath, int] | None:
+        """BiRRT's path qa → qb, timed through its corners and smoothed, and the number of those corners (2:
+        a straight line); None if BiRRT found none."""
         r = self.robot
         path = birrt(qa, qb, first_blocked=self.first_blocked, segment_free=self.segment_free, lower=r.lower,
                      upper=r.upper, rng=rng, iterations=iterations)  # fmt: skip
         if path is None:
             return None
-        timed = DynamicPath.from_milestones(milestones(path), r.velocity, r.acceleration)
+        corners = milestones(path)
+        timed = DynamicPath.from_milestones(corners, r.velocity, r.acceleration)
         timed.shortcut(smoothing, rng, self.ramp_free, lower=r.lower, upper=r.upper, whole_first=True,
                        min_gain=MIN_GAIN)  # fmt: skip
-        return timed
+        return timed, len(corners)
 
     def leg(self, qa, qb, seed, iterations: int = ITERATIONS, smoothing: int = SMOOTHING) -> PaperLeg:
-        """Both ways (qa → qb, then qb → qa reversed), the faster kept. Where the first way is one straight
-        ramp (the line was free and BiRRT's first extensions reached the goal), the other way is its mirror
-        image, of the same duration, and neither depends on the seed."""
+        """Both ways (qa → qb, then qb → qa reversed), the faster kept. Where the first way is the straight
+        line (BiRRT's first extensions reached the goal along it, and it stays one ramp), the other way is its
+        mirror image, of the same duration, and neither depends on the seed."""
         qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
         around = not self.segment_free(qa, qb)
         rng = np.random.default_rng(seed)
         first = self.one_way(qa, qb, rng, iterations, smoothing)
-        if first is not None and not around and len(first.ramps) == 1:
-            return PaperLeg(first.duration, around, random=False)
-        times = [
-            p.duration for p in (first, self.one_way(qb, qa, rng, iterations, smoothing)) if p is not None
-        ]
+        if first is not None and first[1] == 2 and len(first[0].ramps) == 1:
+            return PaperLeg(first[0].duration, around, random=False)
+        ways = (first, self.one_way(qb, qa, rng, iterations, smoothing))
+        times = [way[0].duration for way in ways if way is not None]
         return PaperLeg(min(times) if times else float("inf"), around)
 
 

@@ -41,8 +41,9 @@ def test_a_leg_around_an_obstacle_is_free_by_fcl_within_limits_and_slower_than_t
 
     sol, arm, planner, blocked = run
     qa, qb = sol.path[blocked], sol.path[blocked + 1]
-    timed = planner.one_way(qa, qb, np.random.default_rng(0), 100, 30)
-    assert timed is not None
+    way = planner.one_way(qa, qb, np.random.default_rng(0), 100, 30)
+    assert way is not None and way[1] > 2  # corners: not the straight line
+    timed = way[0]
     t = np.linspace(0.0, timed.duration, 400)
     Q, V = timed.evaluate(t, 0), timed.evaluate(t, 1)
     np.testing.assert_allclose(Q[0], qa, atol=1e-12)
