@@ -13,14 +13,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from .birrt import STEP_LENGTH, birrt
-from .errors import InputError
 from .execution import MAX_DISPLACEMENT
 from .parabolic import DynamicPath, RampND
-from .planning import any_collision, straight_line_free
+from .planning import any_collision, polyline_samples, straight_line_free
 from .robot import Robot, RobotWorker
 from .solution import Solution
 from .validate import integer
-from .validate import seed as validate_seed
+from .validate import seeds as check_seeds
 
 #: BiRRT iterations per leg (the paper's script: max_iters)
 ITERATIONS = 100
@@ -85,8 +84,7 @@ class PaperPlanner:
         """Index of the first segment of ``walk`` that collides, or the number of segments if none does."""
         steps = np.abs(np.diff(walk, axis=0)) @ self.weights
         n = np.maximum(1, np.ceil(steps / MAX_DISPLACEMENT - 1e-12).astype(int))
-        seg = np.repeat(np.arange(len(n)), n)
-        frac = (np.arange(len(seg)) - np.repeat(np.cumsum(n) - n, n) + 1) / np.repeat(n, n)
+        seg, frac = polyline_samples(n)
         points = walk[seg] + frac[:, None] * (walk[seg + 1] - walk[seg])
         hit = np.asarray(self.worker.in_collision_until_first(points), dtype=bool)
         return int(seg[np.argmax(hit)]) if hit.any() else len(n)
@@ -163,9 +161,7 @@ def paper_step3(
     depend on the seed is planned once for all of them."""
     integer(iterations, "BiRRT iterations", low=1)
     integer(smoothing, "smoothing iterations", low=0)
-    seeds = [validate_seed(s) for s in seeds]
-    if not seeds:
-        raise InputError("seeds: none given")
+    seeds = check_seeds(seeds)
     planner = PaperPlanner(robot, worker)
     path = solution.path
     legs: list[list[PaperLeg]] = [[] for _ in seeds]

@@ -91,6 +91,15 @@ def densify(qa, qb, n: int) -> np.ndarray:
     return Q
 
 
+def polyline_samples(steps) -> tuple[np.ndarray, np.ndarray]:
+    """For consecutive segments cut into ``steps[j]`` equal parts: each sample's segment and its fraction
+    along it (1/n_j, 2/n_j, …, 1), in order: every segment's end, none's start."""
+    steps = np.asarray(steps, dtype=int)
+    segment = np.repeat(np.arange(len(steps)), steps)
+    first = np.repeat(np.cumsum(steps) - steps, steps)
+    return segment, (np.arange(len(segment)) - first + 1) / steps[segment]
+
+
 def any_collision(Q: np.ndarray, in_collision_batch: CollisionBatch) -> bool:
     """True if any row of Q collides; coarse subset first so a blocked line is rejected cheaply."""
     if len(Q) > 4 * COARSE_STRIDE:

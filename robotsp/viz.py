@@ -26,6 +26,7 @@ from meshcat.animation import Animation, AnimationClip, AnimationTrack
 
 from .errors import InputError, RobotspError
 from .meshcat_offline import offline_visualizer
+from .planning import polyline_samples
 from .robot_model import OBSTACLE_PREFIX, TOOL_PREFIX, body_name
 from .shapes import mesh_arrays
 from .transforms import translation
@@ -123,9 +124,9 @@ def stand_in_motion(solution, robot, dt: float = 1 / 30, speed: float = STAND_IN
     durations = np.maximum((dq / (speed * np.asarray(robot.velocity))).max(axis=1), dt)
     starts = np.concatenate([[0.0], np.cumsum(durations)])
     steps = np.ceil(durations / dt - 1e-9).astype(int)  # samples per leg, as Solution.sample: <= dt apart
-    leg = np.concatenate([[0], np.repeat(np.arange(len(steps)), steps)])
-    k = np.concatenate([[0], np.concatenate([np.arange(1, n + 1) for n in steps])])
-    s = (k / np.concatenate([[1], steps[leg[1:]]]))[:, None]  # leg progress in (0, 1], each leg ends exactly
+    segment, fraction = polyline_samples(steps)
+    leg = np.concatenate([[0], segment])
+    s = np.concatenate([[0.0], fraction])[:, None]  # leg progress in (0, 1], each leg ends exactly
     t = starts[leg] + s[:, 0] * durations[leg]
     return t, P[leg] + s * (P[leg + 1] - P[leg]), leg
 

@@ -161,3 +161,12 @@ def test_same_seed_same_path():
         return np.sum(np.linalg.norm(np.diff(P, axis=0), axis=1))
 
     assert length(first) <= length(raw) + 1e-9  # shortcutting never lengthens the path
+
+
+def test_polyline_samples_end_every_segment_and_start_none():
+    """Segments cut into 2, 1 and 3 parts (hand-computed): the samples' segments and fractions in order."""
+    from robotsp.planning import polyline_samples
+
+    segment, fraction = polyline_samples([2, 1, 3])
+    assert segment.tolist() == [0, 0, 1, 2, 2, 2]
+    np.testing.assert_allclose(fraction, [0.5, 1.0, 1.0, 1 / 3, 2 / 3, 1.0])
