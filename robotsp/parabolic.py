@@ -362,17 +362,20 @@ def straight_nd(x0, x1, vmax, amax) -> RampND:
     delta = x1 - x0
     if not delta.any():
         return _whole([Ramp1D(a, 0.0, a, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0) for a in x0])
-    # inverses of the path speed and acceleration bounds (s in [0, 1]): no overflow for tiny moves
-    iv, ia = float(np.max(np.abs(delta) / vmax)), float(np.max(np.abs(delta) / amax))
-    if ia >= iv * iv:  # triangle: the speed bound is never reached
-        ta = math.sqrt(ia)
+    # the inverse path speed and acceleration bounds (s in [0, 1]) are m * cv and m * ca; m is kept apart so
+    # that a subnormal move neither underflows to a zero bound nor overflows its path acceleration
+    m = float(np.max(np.abs(delta)))
+    u = delta / m
+    cv, ca = float(np.max(np.abs(u) / vmax)), float(np.max(np.abs(u) / amax))
+    if ca >= m * cv * cv:  # triangle: the speed bound is never reached
+        ta = math.sqrt(m) * math.sqrt(ca)
         T = 2.0 * ta
     else:
-        ta = ia / iv
-        T = iv + ta
+        ta = ca / cv
+        T = m * cv + ta
     ramps = [
-        Ramp1D(float(a), 0.0, float(b), 0.0, e / ia, -e / ia, ta * (e / ia), ta, T - ta, T)
-        for a, b, e in zip(x0, x1, delta, strict=True)
+        Ramp1D(float(a), 0.0, float(b), 0.0, e / ca, -e / ca, ta * (e / ca), ta, T - ta, T)
+        for a, b, e in zip(x0, x1, u, strict=True)
     ]
     return _whole(ramps)
 

@@ -5,11 +5,12 @@ of any trajectory); and random shortcutting of a DynamicPath."""
 
 from __future__ import annotations
 
+import decimal
 import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq, linprog
 
@@ -341,6 +342,18 @@ def test_straight_nd_on_the_line(vals, lims, still):
     assert np.isclose(np.max(np.abs(r.evaluate(t, 2)) / amax), 1.0, rtol=1e-9)
 
 
+def test_straight_nd_subnormal_move():
+    """A move of one subnormal step: the duration is 2 sqrt(|dx| / a) (Decimal, no underflow), the ends exact,
+    nothing NaN. Its path bounds |dx| / a underflow to 0 in floats."""
+    x0, x1 = np.zeros(3), np.array([0.0, 5e-324, 0.0])
+    r = straight_nd(x0, x1, VMAX, AMAX)
+    want = 2 * (decimal.Decimal(5e-324) / decimal.Decimal(3)).sqrt()
+    assert r.duration == pytest.approx(float(want), rel=1e-12)
+    for k in (0, 1, 2):
+        assert np.all(np.isfinite(r.evaluate(dense(r.duration, 11), k)))
+    assert np.array_equal(r.evaluate([r.duration], 0)[0], x1) and not r.evaluate([r.duration], 1).any()
+
+
 # --------------------------------------------------------------------------- DynamicPath
 ZIGZAG = np.array([[0.0, 0.0, 0.0], [1.0, 1.0, 0.5], [2.0, 0.0, 0.0], [3.0, 1.0, -0.5], [4.0, 0.0, 0.0]])
 VMAX, AMAX = np.array([1.0, 1.5, 2.0]), np.array([2.0, 3.0, 1.0])
@@ -416,6 +429,7 @@ def test_shortcut_deterministic():
     st.integers(0, 2**32 - 1),
     st.booleans(),
 )
+@example(points=[[0.0, 0.0, 0.0], [0.0, 5e-324, 0.0]], seed=0, bounded=False)  # a subnormal move
 def test_shortcut_properties(points, seed, bounded):
     """Random paths, random seeds, a feasibility test that rejects ramps entering a slab of joint 2: the
     duration never increases, the ends and C1 joints stay exact, the limits and the bounds hold."""
