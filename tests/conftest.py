@@ -9,6 +9,13 @@ import pickle
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+# The property tests draw the same examples on every machine and in every run, so that a red CI run
+# reproduces from its commit alone; HYPOTHESIS_PROFILE=explore draws fresh examples to hunt for new failures
+settings.register_profile("reproducible", derandomize=True, database=None)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "reproducible"))
 
 # robotsp is imported inside the fixtures: pytest-xdist's controller loads this file before it starts the
 # workers, and needs none of it
