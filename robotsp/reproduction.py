@@ -64,14 +64,11 @@ class Ours:
 def load_ours(results_dir) -> Ours:
     """Our result tables from ``results_dir`` (``robotsp.results.load_results``); the planner seeds' and the
     paper's Step 3 tables where they were written."""
-
-    def optional(name: str) -> pd.DataFrame | None:
-        return load_results(name, results_dir) if (Path(results_dir) / f"{name}.csv").is_file() else None
-
+    optional = {name: load_results(name, results_dir) for name in ("planner_seeds", "paper_step3")
+                if (Path(results_dir) / f"{name}.csv").is_file()}  # fmt: skip
     return Ours(
         *(load_results(n, results_dir) for n in ("tsp_solvers", "metrics", "discretization", "comparison")),
-        planner_seeds=optional("planner_seeds"),
-        paper_step3=optional("paper_step3"),
+        **optional,
     )
 
 
@@ -95,9 +92,7 @@ def _seed_median(ours: Ours, n: int) -> tuple[float, str] | None:
     """RoboTSP's median execution time over the planner seeds run at n holes, and a note saying so; None
     where fewer than two seeds ran. A seed whose run failed counts as infinite."""
     s = ours.planner_seeds
-    if s is None or not len(s):
-        return None
-    t = s.loc[s["n"] == n, "execution_time"].astype(float).fillna(np.inf).to_numpy()
+    t = [] if s is None else s.loc[s["n"] == n, "execution_time"].astype(float).fillna(np.inf).to_numpy()
     if len(t) < 2:
         return None
     return float(np.median(t)), f"ours: the median of {len(t)} planner seeds ({t.min():.1f}–{t.max():.1f} s)"
@@ -110,15 +105,22 @@ _RUNS = {"metric": lambda v: (v, "π/4"), "discretization": lambda v: ("max_join
          "comparison": lambda v: ("max_joint_diff", "π/4")}  # fmt: skip
 
 
-def _paper_step3_runs(ours: Ours | None, study: str, variant: str, n: int) -> np.ndarray | None:
-    """Execution times (s, inf where a leg was not found) of our RoboTSP run behind a study's cell under the
-    paper's Step 3, one per planner seed; None where that table or the cell is missing."""
+def _paper_step3_runs(ours: Ours | None, study, variant, n: int, col="execution_time") -> np.ndarray | None:
+    """``col`` of our RoboTSP run behind a study's cell under the paper's Step 3, one per planner seed
+    (execution times in s, inf where a leg was not found); None where that table or the cell is missing."""
     t = None if ours is None else ours.paper_step3
-    if t is None or not len(t) or study not in _RUNS or (study == "comparison" and variant != "robotsp"):
+    if t is None or col not in t or study not in _RUNS or (study == "comparison" and variant != "robotsp"):
         return None
     metric, step = _RUNS[study](variant)
-    x = t.loc[(t["metric"] == metric) & (t["step_label"] == step) & (t["n"] == n), "execution_time"]
+    x = t.loc[(t["metric"] == metric) & (t["step_label"] == step) & (t["n"] == n), col]
     return x.astype(float).fillna(np.inf).to_numpy() if len(x) else None
+
+
+def _step2_cost(ours: Ours, n: int, after: float) -> tuple[float, str] | None:
+    """RoboTSP's Step 2 cost at n holes (the paper's Step 3 table has it), as the paper's; ``after``: ours."""
+    cost = _paper_step3_runs(ours, "comparison", "robotsp", n, "cspace_cost")
+    note = f"ours: Step 2's cost, as the paper's (after our own Step 3's planner-aware changes: {after:.4g})"
+    return None if cost is None else (float(cost[0]), note)
 
 
 def _paper_step3_note(x: np.ndarray) -> str:
@@ -126,10 +128,8 @@ def _paper_step3_note(x: np.ndarray) -> str:
     spread = f"{ok.min():.1f}–{ok.max():.1f} s" if len(ok) else "none finished"
     failed = len(x) - len(ok)
     failed = f"; {failed} with a leg BiRRT did not find, counted as infinite" if failed else ""
-    return (
-        f"ours: RoboTSP with the paper's Step 3 (OpenRAVE's BiRRT and parabolic smoothing, "
-        f"robotsp.paper_step3), the median of {len(x)} planner seeds ({spread}{failed})"
-    )
+    return ("ours: RoboTSP with the paper's Step 3 (OpenRAVE's BiRRT and parabolic smoothing, "
+            f"robotsp.paper_step3), the median of {len(x)} planner seeds ({spread}{failed})")  # fmt: skip
 
 
 def _row(study, quantity, variant, n, theirs, ours, why_fn, note: str = "") -> dict:
@@ -181,8 +181,9 @@ def rows(ours: Ours, why_fn=None) -> pd.DataFrame:
     for r in paper.comparison().itertuples():
         for q in ("cpu_time", "cspace_cost", "execution_time"):
             v = _lookup(comparison, OUR_METHOD[r.method], r.n, q)
-            median = _seed_median(ours, r.n) if (r.method, q) == ("robotsp", "execution_time") else None
-            v, note = median if median else (v, _not_run(ours, r.method, r.n) if np.isnan(v) else "")
+            own = {"execution_time": _seed_median(ours, r.n), "cspace_cost": _step2_cost(ours, r.n, v)}
+            own = own.get(q) if r.method == "robotsp" else None
+            v, note = own if own else (v, _not_run(ours, r.method, r.n) if np.isnan(v) else "")
             if q == "execution_time":
                 out += _execution_rows(ours, "comparison", r.method, r.n, r.execution_time, v, note, why_fn)
             else:

@@ -317,3 +317,34 @@ def test_a_failed_paper_run_beside_a_finite_median_counts_our_failed_seeds():
     (row,) = df[(df["quantity"] == "execution_time") & (df["variant"] == "π") & (df["n"] == 150)].itertuples()
     assert not np.isfinite(row.paper) and row.ours == 62.0 and row.within == "no"
     assert "the paper's run failed at 150 holes; under the same Step 3 1 of our 5 planner seeds" in row.why
+
+
+def test_robotsps_cspace_cost_is_judged_on_step_2s_as_the_papers_is():
+    """The paper's C-space cost is its Step 2's; ours in the comparison table comes after our own Step 3,
+    which may re-choose configurations. With the paper's Step 3 table holding Step 2's cost (the paper's own
+    at 50 holes times 1.02, at its other sizes times 1.2), the judged value is that: within at 50 (+2 %),
+    outside elsewhere, and the comparison table's own (the paper's exact number) is named in the note."""
+    base = _ours_equal_to_the_paper()
+    table = _paper_step3_table()
+    cost = {r.n: r.cspace_cost for r in paper.comparison().itertuples() if r.method == "robotsp"}
+    table["cspace_cost"] = [cost[n] * (1.02 if n == 50 else 1.2) for n in table["n"]]
+    ours = reproduction.Ours(base.tsp_solvers, base.metrics, base.discretization, base.comparison,
+                             paper_step3=table)  # fmt: skip
+    df = reproduction.rows(ours)
+    rows = df[
+        (df["study"] == "comparison") & (df["quantity"] == "cspace_cost") & (df["variant"] == "robotsp")
+    ]
+    assert len(rows) == 6
+    at50 = rows[rows["n"] == 50].iloc[0]
+    assert at50["ours"] == pytest.approx(1.02 * cost[50]) and at50["within"] == "yes"
+    note = (
+        f"ours: Step 2's cost, as the paper's (after our own Step 3's planner-aware changes: {cost[50]:.4g})"
+    )
+    assert at50["why"] == note
+    assert (rows[rows["n"] != 50]["within"] == "no").all()
+    assert (
+        reproduction.rows(base)
+        .query("quantity == 'cspace_cost' and variant == 'robotsp'")["within"]
+        .eq("yes")
+        .all()
+    )  # without that table: the comparison table's, here the paper's own
