@@ -147,7 +147,7 @@ def _min_accel(x0: float, v0: float, x1: float, v1: float, T: float, vmax: float
     if E == 0.0 and dv == 0.0:
         return Ramp1D(x0, v0, x1, v1, 0.0, 0.0, v0, 0.0, T, T)
     # equal-magnitude PP, first acceleration b: b^2 T^2 - 4 E b - dv^2 = 0, the root with both phases >= 0
-    b = dv / T if E == 0.0 else (2.0 * E + math.copysign(math.sqrt(4.0 * E * E + (T * dv) ** 2), E)) / T**2
+    b = dv / T if E == 0.0 else (2.0 * E + math.copysign(math.hypot(2.0 * E, T * dv), E)) / T**2
     ts = min(max(0.5 * (T + dv / b), 0.0), T)
     vs = v0 + b * ts
     if abs(vs) <= vmax * (1.0 + LIMIT_SLACK):

@@ -239,6 +239,20 @@ def test_fixed_time_1d_inoperative_interval():
     assert lp_profile(*args, 4.0, 2.0, 1.0)
 
 
+@pytest.mark.parametrize("scale", [1e-150, 1e-266, 1e-300])
+def test_fixed_time_1d_is_scale_invariant_down_to_tiny_moves(scale):
+    """Positions and speeds times a tiny scale give the unit problem's ramp times that scale: the same
+    switch times, accelerations and speeds in proportion (where the squares of the distances underflow,
+    the least-acceleration root is taken with hypot)."""
+    unit = (1.12225570, 4.40888229, 0.98174726, -4.16096533)
+    ref = fixed_time_1d(*unit, 1.0326598884469471, 10.0, 10.0)
+    r = fixed_time_1d(*(scale * u for u in unit), 1.0326598884469471, 10.0, 10.0)
+    assert ref is not None and r is not None
+    assert (r.t1, r.t2) == (pytest.approx(ref.t1, rel=1e-9), pytest.approx(ref.t2, rel=1e-9))
+    for k in ("a1", "a2", "v"):
+        assert getattr(r, k) == pytest.approx(scale * getattr(ref, k), rel=1e-9)
+
+
 def test_fixed_time_1d_below_minimum_time():
     assert fixed_time_1d(0.0, 0.0, 1.0, 0.0, 1.9, 10.0, 1.0) is None
     assert fixed_time_1d(0.0, 0.0, 1.0, 0.0, 2.0, 10.0, 1.0) is not None
@@ -430,6 +444,10 @@ def test_shortcut_deterministic():
     st.booleans(),
 )
 @example(points=[[0.0, 0.0, 0.0], [0.0, 5e-324, 0.0]], seed=0, bounded=False)  # a subnormal move
+@example(
+    points=[[0.0, 0.0, 0.0], [0.0, 1.0, 2.939254861902012e-266], [0.0, 0.0, 0.0]], seed=15204, bounded=True
+)
+@example(points=[[0.0, 3.752276743867771e-233, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]], seed=0, bounded=True)
 def test_shortcut_properties(points, seed, bounded):
     """Random paths, random seeds, a feasibility test that rejects ramps entering a slab of joint 2: the
     duration never increases, the ends and C1 joints stay exact, the limits and the bounds hold."""
