@@ -181,8 +181,8 @@ def rows(ours: Ours, why_fn=None) -> pd.DataFrame:
     for r in paper.comparison().itertuples():
         for q in ("cpu_time", "cspace_cost", "execution_time"):
             v = _lookup(comparison, OUR_METHOD[r.method], r.n, q)
-            own = {"execution_time": _seed_median(ours, r.n), "cspace_cost": _step2_cost(ours, r.n, v)}
-            own = own.get(q) if r.method == "robotsp" else None
+            ours_fn = {"execution_time": _seed_median, "cspace_cost": partial(_step2_cost, after=v)}.get(q)
+            own = ours_fn(ours, r.n) if ours_fn and r.method == "robotsp" else None
             v, note = own if own else (v, _not_run(ours, r.method, r.n) if np.isnan(v) else "")
             if q == "execution_time":
                 out += _execution_rows(ours, "comparison", r.method, r.n, r.execution_time, v, note, why_fn)
