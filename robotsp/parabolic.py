@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .errors import InputError, shown
-from .validate import configurations, joint_vector
+from .validate import configurations, integer, joint_vector, number, positive
 
 #: Relative slack on the velocity and acceleration limits (rounding in the closed forms).
 LIMIT_SLACK = 1e-9
@@ -85,14 +85,11 @@ def _order(order: int) -> None:
         raise InputError(f"derivative order must be 0, 1 or 2, got {shown(order)}")
 
 
-def _scalar(value, name: str, *, positive: bool = False) -> float:
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number, got {shown(value)}") from None
-    if not math.isfinite(x) or (positive and x <= 0.0):
-        raise InputError(f"{name} must be finite{' and positive' if positive else ''}, got {x}")
-    return x
+def _checked_1d(x0, v0, x1, v1, vmax, amax) -> tuple[float, float, float, float, float, float]:
+    """A 1-D problem's end states as finite floats and its limits as positive ones (an InputError names the
+    bad value)."""
+    x0, v0, x1, v1 = (number(x, n) for x, n in ((x0, "x0"), (v0, "v0"), (x1, "x1"), (v1, "v1")))
+    return x0, v0, x1, v1, positive(vmax, "vmax"), positive(amax, "amax")
 
 
 def _gap(vp: float, v: float, square_gap: float) -> float:
@@ -178,8 +175,7 @@ def _speeds_ok(v0: float, v1: float, vmax: float) -> bool:
 def min_time_1d(x0, v0, x1, v1, vmax, amax) -> Ramp1D | None:
     """The time-optimal PP or PLP trajectory from (x0, v0) to (x1, v1) under |v| <= vmax, |a| <= amax; None
     if an end velocity exceeds vmax."""
-    x0, v0, x1, v1 = (_scalar(x, n) for x, n in ((x0, "x0"), (v0, "v0"), (x1, "x1"), (v1, "v1")))
-    vmax, amax = _scalar(vmax, "vmax", positive=True), _scalar(amax, "amax", positive=True)
+    x0, v0, x1, v1, vmax, amax = _checked_1d(x0, v0, x1, v1, vmax, amax)
     if not _speeds_ok(v0, v1, vmax):
         return None
     return _min_time(x0, v0, x1, v1, vmax, amax)
@@ -189,11 +185,8 @@ def fixed_time_1d(x0, v0, x1, v1, T, vmax, amax) -> Ramp1D | None:
     """The PP/PLP trajectory of duration exactly T with the least acceleration magnitude under |v| <= vmax
     (Hauser's SolveMinAccel); None if it needs more than amax (T below the minimum time, or inside the
     inoperative interval) or an end velocity exceeds vmax."""
-    x0, v0, x1, v1 = (_scalar(x, n) for x, n in ((x0, "x0"), (v0, "v0"), (x1, "x1"), (v1, "v1")))
-    T = _scalar(T, "duration T")
-    if T < 0.0:
-        raise InputError(f"duration T must be non-negative, got {T}")
-    vmax, amax = _scalar(vmax, "vmax", positive=True), _scalar(amax, "amax", positive=True)
+    x0, v0, x1, v1, vmax, amax = _checked_1d(x0, v0, x1, v1, vmax, amax)
+    T = number(T, "duration T", low=0.0)
     if not _speeds_ok(v0, v1, vmax):
         return None
     if T == 0.0:
@@ -452,17 +445,15 @@ class DynamicPath:
         OpenRAVE's ParabolicSmoother does) and replaces the path between them with min_time_nd (velocity
         limits raised to the two states' speeds, as OpenRAVE's) when that saves more than ``min_gain`` seconds
         and ``feasible`` accepts it (checked in that order). Returns the number of shortcuts made."""
-        if isinstance(iterations, bool) or not isinstance(iterations, int | np.integer) or iterations < 0:
-            raise InputError(f"iterations must be a non-negative integer, got {shown(iterations)}")
+        iterations = integer(iterations, "iterations", low=0)
         if not isinstance(rng, np.random.Generator):
             raise InputError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
         if not callable(feasible):
             raise InputError("feasible must be a callable taking a RampND")
         _bounds(lower, upper, self.dof)
-        if not (isinstance(min_gain, int | float) and math.isfinite(min_gain) and min_gain >= 0):
-            raise InputError(f"min_gain must be a finite number of seconds >= 0, got {shown(min_gain)}")
+        min_gain = number(min_gain, "min_gain (s)", low=0.0)
         made = 0
-        for k in range(int(iterations)):
+        for k in range(iterations):
             t1, t2 = np.sort(rng.random(2) * self.duration)
             if whole_first and k == 0:
                 t1, t2 = 0.0, self.duration
