@@ -1,9 +1,10 @@
 """OpenRAVE's BiRRT as the paper's Step 3 ran it (``BirrtPlanner`` of OpenRAVE's rplanners): two trees, the
-goal as the first sample, then uniform samples within the joint limits; each extension walks toward its
-target in steps of ``STEP_LENGTH``, adding a node at every step, until it collides, arrives or has taken
-``MAX_EXTEND_STEPS``; iterations are counted as OpenRAVE counts them; the path found is then shortened by
-``OPTIMIZE_TRIALS`` random straight shortcuts between its nodes (``_SimpleOptimizePath``). Reproduces the
-paper's planner, not ours: robotsp's own Step 3 is ``robotsp.planning``."""
+goal as the first sample, then uniform samples within the joint limits and the goal again with probability
+``GOAL_BIAS``; each extension walks toward its target in steps of ``STEP_LENGTH``, adding a node at every
+step, until it collides, arrives or has taken ``MAX_EXTEND_STEPS``; iterations are counted as OpenRAVE counts
+them; the path found is then shortened by ``OPTIMIZE_TRIALS`` random straight shortcuts between its nodes
+(``_SimpleOptimizePath``). Reproduces the paper's planner, not ours: robotsp's own Step 3 is
+``robotsp.planning``."""
 
 from __future__ import annotations
 
@@ -16,6 +17,9 @@ from .validate import integer
 
 #: OpenRAVE's default step of a tree extension (PlannerParameters::_fStepLength), joint-space L2 (rad)
 STEP_LENGTH = 0.04
+#: BirrtPlanner's _fGoalBiasProb: every iteration draws a uniform number and samples the goal when it falls
+#: below this (the first iteration always samples it)
+GOAL_BIAS = 0.01
 #: Steps an extension takes at most (the loop bound of OpenRAVE's SpatialTree::Extend)
 MAX_EXTEND_STEPS = 100
 #: Random straight shortcuts BirrtPlanner applies to the path it found (_SimpleOptimizePath(path, 10))
@@ -40,7 +44,9 @@ class Extend(Enum):
 
 
 class _Tree:
-    """Nodes and parents of one tree; nearest neighbour by joint-space L2 (the DAE's planning weights: 1)."""
+    """Nodes and parents of one tree; nearest neighbour by joint-space L2: the DAE's planning weights (1). The
+    authors' script then set OpenRAVE's link-statistics weights and resolutions (raveutils' load_link_stats,
+    xyzdelta 0.01), which OpenRAVE's revisions compute differently; which one they ran is not recorded."""
 
     def __init__(self, root: np.ndarray):
         self.q = np.empty((64, len(root)))
@@ -110,7 +116,8 @@ def birrt(
     it = 0
     while it < 3 * iterations:
         it += 1
-        sample = qb if it == 1 else rng.uniform(lower, upper)
+        goal = rng.random() < GOAL_BIAS
+        sample = qb if it == 1 or goal else rng.uniform(lower, upper)
         state, ia = a.extend(sample, first_blocked)
         if state is Extend.FAILED:
             continue

@@ -2,8 +2,10 @@
 (``robotsp.birrt``) with the paper's 100 iterations, the path timed as OpenRAVE's ParabolicSmoother times it
 (rest to rest through the path's corners, then the paper's 30 random parabolic shortcuts,
 ``robotsp.parabolic``), planned both ways and the faster kept (the authors' ``try_swap``); a leg it cannot
-plan makes the execution time infinite, as in the authors' script. A reproduction tool: robotsp's own Step 3
-is ``robotsp.step3``."""
+plan makes the execution time infinite, as in the authors' script. OpenRAVE restarts the planner's and the
+smoother's random generators from the planner parameters' seed at every planning call, so one planner seed
+here fixes the draws of every leg and both its ways, as one run of the authors' script did. A reproduction
+tool: robotsp's own Step 3 is ``robotsp.step3``."""
 
 from __future__ import annotations
 
@@ -30,6 +32,8 @@ MIN_GAIN = 0.99 * STEP_LENGTH
 #: Two consecutive path segments are merged where |(a·b)² − |a|²|b|²| is below this (ParabolicSmoother's test,
 #: 100 EpsilonX², EpsilonX = 1e-5)
 COLLINEAR = 100 * 1e-5**2
+#: The generators of one planning call, both seeded by the planner seed: BiRRT's and the smoother's
+PLANNER_STREAM, SMOOTHER_STREAM = 0, 1
 
 
 @dataclass(frozen=True)
@@ -100,33 +104,34 @@ class PaperPlanner:
         Q = ramp.evaluate(np.linspace(0.0, ramp.duration, n), 0)
         return not any_collision(Q, self.worker.in_collision_until_first)
 
-    def one_way(
-        self, qa, qb, rng: np.random.Generator, iterations: int, smoothing: int
-    ) -> tuple[DynamicPath, int] | None:
+    def one_way(self, qa, qb, seed: int, iterations: int, smoothing: int) -> tuple[DynamicPath, int] | None:
         """BiRRT's path qa → qb, timed through its corners and smoothed, and the number of those corners (2:
-        a straight line); None if BiRRT found none."""
+        a straight line); None if BiRRT found none. BiRRT and the smoother each start a generator seeded by
+        ``seed``, as OpenRAVE's planners do at every call."""
         r = self.robot
         path = birrt(qa, qb, first_blocked=self.first_blocked, segment_free=self.segment_free, lower=r.lower,
-                     upper=r.upper, rng=rng, iterations=iterations)  # fmt: skip
+                     upper=r.upper, rng=np.random.default_rng((seed, PLANNER_STREAM)),
+                     iterations=iterations)  # fmt: skip
         if path is None:
             return None
         corners = milestones(path)
         timed = DynamicPath.from_milestones(corners, r.velocity, r.acceleration)
-        timed.shortcut(smoothing, rng, self.ramp_free, lower=r.lower, upper=r.upper, whole_first=True,
+        smoother = np.random.default_rng((seed, SMOOTHER_STREAM))
+        timed.shortcut(smoothing, smoother, self.ramp_free, lower=r.lower, upper=r.upper, whole_first=True,
                        min_gain=MIN_GAIN)  # fmt: skip
         return timed, len(corners)
 
-    def leg(self, qa, qb, seed, iterations: int = ITERATIONS, smoothing: int = SMOOTHING) -> PaperLeg:
-        """Both ways (qa → qb, then qb → qa reversed), the faster kept. Where the first way is the straight
-        line (BiRRT's first extensions reached the goal along it, and it stays one ramp), the other way is its
-        mirror image, of the same duration, and neither depends on the seed."""
+    def leg(self, qa, qb, seed: int, iterations: int = ITERATIONS, smoothing: int = SMOOTHING) -> PaperLeg:
+        """Both ways (qa → qb, then qb → qa reversed), each a planning call of its own, the faster kept.
+        Where the first way is the straight line (BiRRT's first extensions reached the goal along it, and it
+        stays one ramp), the other way is its mirror image, of the same duration, and neither depends on the
+        seed."""
         qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
         around = not self.segment_free(qa, qb)
-        rng = np.random.default_rng(seed)
-        first = self.one_way(qa, qb, rng, iterations, smoothing)
+        first = self.one_way(qa, qb, seed, iterations, smoothing)
         if first is not None and first[1] == 2 and len(first[0].ramps) == 1:
             return PaperLeg(first[0].duration, around, random=False)
-        ways = (first, self.one_way(qb, qa, rng, iterations, smoothing))
+        ways = (first, self.one_way(qb, qa, seed, iterations, smoothing))
         times = [way[0].duration for way in ways if way is not None]
         return PaperLeg(min(times) if times else float("inf"), around)
 
@@ -157,8 +162,8 @@ def paper_step3(
     worker: RobotWorker | None = None,
 ) -> list[PaperStep3]:
     """Every leg of ``solution`` (home → targets → home, its configurations as chosen) under the paper's
-    Step 3, once per seed (leg k of seed s draws from the generator seeded (s, k)); a leg that does not
-    depend on the seed is planned once for all of them."""
+    Step 3, once per planner seed (every leg of seed s starts from the same draws, as in one run of the
+    authors' script); a leg that does not depend on the seed is planned once for all of them."""
     integer(iterations, "BiRRT iterations", low=1)
     integer(smoothing, "smoothing iterations", low=0)
     seeds = check_seeds(seeds)
@@ -166,9 +171,9 @@ def paper_step3(
     path = solution.path
     legs: list[list[PaperLeg]] = [[] for _ in seeds]
     for k in range(len(path) - 1):
-        first = planner.leg(path[k], path[k + 1], (seeds[0], k), iterations, smoothing)
+        first = planner.leg(path[k], path[k + 1], seeds[0], iterations, smoothing)
         legs[0].append(first)
         for i, s in enumerate(seeds[1:], start=1):
-            legs[i].append(planner.leg(path[k], path[k + 1], (s, k), iterations, smoothing) if first.random
+            legs[i].append(planner.leg(path[k], path[k + 1], s, iterations, smoothing) if first.random
                            else first)  # fmt: skip
     return [PaperStep3(tuple(run)) for run in legs]

@@ -22,6 +22,7 @@ import pandas as pd
 from . import paper
 from .results import COLUMNS as RESULT_COLUMNS
 from .results import load_results
+from .shared_draws import SharedDraws
 
 #: relative tolerance per (study, quantity); None: compared, not judged
 TOLERANCES: dict[tuple[str, str], float] = {
@@ -34,13 +35,8 @@ TOLERANCES: dict[tuple[str, str], float] = {
     ("comparison", "execution_time:robotsp"): 0.10,
 }
 #: our method rows that stand for the paper's (the paper's name -> ours)
-OUR_METHOD = {
-    "robotsp": "robotsp",
-    "tsp_cspace": "tsp_cspace",
-    "gtsp_glkh100": "gtsp_lkh100",
-    "gtsp_glkh500": "gtsp_lkh500",
-    "gtsp_glkh1000": "gtsp_lkh1000",
-}
+OUR_METHOD = {"robotsp": "robotsp", "tsp_cspace": "tsp_cspace", "gtsp_glkh100": "gtsp_lkh100",
+              "gtsp_glkh500": "gtsp_lkh500", "gtsp_glkh1000": "gtsp_lkh1000"}  # fmt: skip
 #: judged by failing where the paper's failed (an infinite value: a leg or the solver failed), not by value
 FAILURES_JUDGED = {("comparison", "execution_time", "tsp_cspace")}
 #: the tolerance of a failure-judged number
@@ -509,9 +505,10 @@ _OWN_TIMES = (
 )
 
 
-def markdown(df: pd.DataFrame, provenance_line: str = "", split: pd.DataFrame | None = None) -> str:
-    """The report as Markdown: the summary, then one table per study (every number of the paper's file), and
-    with ``split`` (``step3_split``) the Step 3 section."""
+def markdown(df: pd.DataFrame, provenance_line: str = "", split: pd.DataFrame | None = None,
+             draws: SharedDraws | None = None) -> str:  # fmt: skip
+    """The report as Markdown: the summary, then one table per study (every number of the paper's file), with
+    ``split`` (``step3_split``) the Step 3 section, with ``draws`` (``shared_draws``) the planner seeds'."""
     lines = [
         "# Reproduction report",
         "",
@@ -556,7 +553,7 @@ def markdown(df: pd.DataFrame, provenance_line: str = "", split: pd.DataFrame | 
             )
     if split is not None and len(split):
         lines += _split_section(df, split)
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines + (draws.section() if draws is not None else [])) + "\n"
 
 
 def figure(df: pd.DataFrame):
@@ -586,15 +583,16 @@ def figure(df: pd.DataFrame):
     return fig
 
 
-def write_markdown(df: pd.DataFrame, path, split: pd.DataFrame | None = None) -> Path:
-    """Write the report's Markdown (with ``split``, its Step 3 section) to ``path``, naming the commit it was
-    made at, and its provenance sidecar beside it; return the path."""
+def write_markdown(df: pd.DataFrame, path, split: pd.DataFrame | None = None,
+                   draws: SharedDraws | None = None) -> Path:  # fmt: skip
+    """Write the report's Markdown (``markdown``) to ``path``, naming the commit it was made at, and its
+    provenance sidecar beside it; return the path."""
     from . import provenance
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     state = provenance.git_state()
     line = f"Made at commit `{state.commit or 'unknown'}`{' (uncommitted changes)' if state.dirty else ''}."
-    path.write_text(markdown(df, line, split), encoding="utf-8")
+    path.write_text(markdown(df, line, split, draws), encoding="utf-8")
     provenance.write_sidecar(path)
     return path

@@ -5,7 +5,16 @@ wall, OpenRAVE's iteration count, and the path shortening that only ever removes
 import numpy as np
 import pytest
 
-from robotsp.birrt import MAX_EXTEND_STEPS, STEP_LENGTH, Extend, _line, _Tree, birrt, simple_optimize
+from robotsp.birrt import (
+    GOAL_BIAS,
+    MAX_EXTEND_STEPS,
+    STEP_LENGTH,
+    Extend,
+    _line,
+    _Tree,
+    birrt,
+    simple_optimize,
+)
 
 LOWER, UPPER = np.array([-1.0, -1.0]), np.array([1.0, 1.0])
 
@@ -108,6 +117,24 @@ def test_iterations_are_counted_as_openrave_counts_them():
     path = birrt(qa, qb, first_blocked=counting, segment_free=segment_free, lower=LOWER, upper=UPPER,
                  rng=np.random.default_rng(0), iterations=1)  # fmt: skip
     assert path is None and len(calls) == 2
+
+
+def test_the_goal_is_sampled_first_then_with_openraves_goal_bias():
+    """Every extension is blocked, so tree A stays the start's and each iteration extends it once: the walks
+    that head for qb are the goal samples, the first and about GOAL_BIAS of the 2,999 after it."""
+    qa, qb = np.array([-0.5, -0.5]), np.array([0.5, -0.5])
+    heading = []
+
+    def blocked(walk):
+        step = walk[1] - walk[0]
+        heading.append(bool(np.allclose(step / np.linalg.norm(step), (qb - qa) / np.linalg.norm(qb - qa))))
+        return 0
+
+    path = birrt(qa, qb, first_blocked=blocked, segment_free=segment_free, lower=LOWER, upper=UPPER,
+                 rng=np.random.default_rng(0), iterations=1000)  # fmt: skip
+    assert path is None and len(heading) == 3000 and heading[0]
+    expected = GOAL_BIAS * 2999  # binomial: mean about 30, standard deviation about 5.5
+    assert abs(sum(heading[1:]) - expected) < 4 * np.sqrt(expected)
 
 
 def test_path_shortening_keeps_the_ends_and_free_segments_and_never_lengthens():

@@ -41,7 +41,7 @@ def test_a_leg_around_an_obstacle_is_free_by_fcl_within_limits_and_slower_than_t
 
     sol, arm, planner, blocked = run
     qa, qb = sol.path[blocked], sol.path[blocked + 1]
-    way = planner.one_way(qa, qb, np.random.default_rng(0), 100, 30)
+    way = planner.one_way(qa, qb, 0, 100, 30)
     assert way is not None and way[1] > 2  # corners: not the straight line
     timed = way[0]
     t = np.linspace(0.0, timed.duration, 400)
@@ -66,6 +66,18 @@ def test_runs_share_the_legs_no_seed_changes_and_refuse_no_seeds(run):
     assert a.execution_time == pytest.approx(sum(leg.duration for leg in a.legs))
     with pytest.raises(InputError, match="seeds"):
         paper_step3(sol, arm, seeds=())
+
+
+def test_every_leg_and_both_its_ways_start_from_the_planner_seeds_draws(run):
+    """As OpenRAVE restarts its generators at every planning call: a leg's time depends on its ends and the
+    planner seed, not on where it lies in the tour, and each way is planned as if it were the only one."""
+    sol, arm, planner, blocked = run
+    qa, qb = sol.path[blocked], sol.path[blocked + 1]
+    ways = [planner.one_way(a, b, 2, 100, 30) for a, b in ((qa, qb), (qb, qa))]
+    alone = planner.leg(qa, qb, 2)
+    assert alone.duration == min(way[0].duration for way in ways if way is not None)
+    (run2,) = paper_step3(sol, arm, seeds=(2,), worker=planner.worker)
+    assert run2.legs[blocked].duration == alone.duration
 
 
 def test_corners_are_read_as_the_smoother_reads_them():
