@@ -160,6 +160,14 @@ def comparison() -> pd.DataFrame:
     )  # fmt: skip
 
 
+def step3_times() -> pd.Series:
+    """The execution times of the paper's RoboTSP runs by (n, metric, step_label): its metric study (at π/4)
+    and its discretisation study (with max_joint_diff), which share the cell at π/4 and max_joint_diff."""
+    cells = {(r.n, r.metric, "π/4"): r.execution_time for r in metrics().itertuples()}
+    cells |= {(r.n, "max_joint_diff", r.step_label): r.execution_time for r in discretization().itertuples()}
+    return pd.Series(cells, dtype=float).rename_axis(["n", "metric", "step_label"])
+
+
 def value(table: str, n: int, key: str, column: str) -> float:
     """One of the paper's numbers: ``value("comparison", 245, "robotsp", "execution_time")``."""
     df = globals()[table]()

@@ -3,8 +3,9 @@
 (rest to rest through the path's corners, then the paper's 30 random parabolic shortcuts,
 ``robotsp.parabolic``), planned both ways and the faster kept (the authors' ``try_swap``); a leg it cannot
 plan makes the execution time infinite, as in the authors' script. OpenRAVE restarts the planner's and the
-smoother's random generators from the planner parameters' seed at every planning call, so one planner seed
-here fixes the draws of every leg and both its ways, as one run of the authors' script did. A reproduction
+smoother's random generators from a fixed seed (the planner parameters', 0 unless set) at every planning
+call, so one planner seed here fixes the draws of every leg and both its ways, as one run of the authors'
+script did. A reproduction
 tool: robotsp's own Step 3 is ``robotsp.step3``."""
 
 from __future__ import annotations

@@ -1,8 +1,9 @@
-"""One planner seed moves every cell together: OpenRAVE restarts its planner's and smoother's generators at
-every planning call, so one run of the paper's Step 3 draws the same numbers for every leg, and whether those
-draws are lucky is shared by every cell the run times. ``shared_draws`` counts, for each of our planner seeds
-and for the paper's run, the cells in which it is slower than the median of our seeds: evidence for the
-reproduction report on why one run of the paper can lie on one side of our median in most cells."""
+"""One planner seed moves every cell together: OpenRAVE restarts its planner's and smoother's generators from
+a fixed seed at every planning call, so one run of the paper's Step 3 draws the same numbers for every leg,
+and whether those draws are lucky is shared by every cell the run times. ``shared_draws`` counts, for each
+of our planner seeds and for the paper's run, the cells in which it is slower than the median of our seeds:
+evidence for the reproduction report on why one run of the paper can lie on one side of our median in most
+cells."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ import pandas as pd
 from . import paper
 from .errors import InputError
 
-#: a cell of the paper's Step 3 runs (``paper_step3_benchmark``): subset size, metric, step
+#: a cell of the paper's Step 3 runs (``paper_step3_benchmark``, ``paper.step3_times``): size, metric, step
 KEY = ["n", "metric", "step_label"]
 
 
@@ -48,9 +49,10 @@ class SharedDraws:
             "",
             "## One planner seed, every cell",
             "",
-            "OpenRAVE restarts its planner's and smoother's random generators from the planner seed at every "
-            "planning call, so one run of the paper's Step 3 draws the same numbers for every leg, and our "
-            "runs of it do the same, one per planner seed (`robotsp.paper_step3`). Whether those draws are "
+            "OpenRAVE restarts its planner's and smoother's random generators from a fixed seed (its planner "
+            "parameters', 0 unless set) at every planning call, so one run of the paper's Step 3 draws the "
+            "same numbers for every leg, and our runs of it do the same, one per planner seed "
+            "(`robotsp.paper_step3`). Whether those draws are "
             f"lucky is then shared by every cell: over the {self.cells} cells where the paper's run and our "
             f"median both finished, each of our seeds is slower than our median in {lo}–{hi} of them, and "
             f"the paper's run in {self.paper_slower}. {self._verdict(lo, hi)}",
@@ -62,16 +64,6 @@ class SharedDraws:
         return lines + [f"| the paper's | {self.paper_slower} of {self.cells} |"]
 
 
-def paper_times() -> pd.Series:
-    """The paper's execution times by ``KEY``: its metric study (at π/4) and its discretisation study (with
-    max_joint_diff), which share the cell at π/4 and max_joint_diff."""
-    cells = {(r.n, r.metric, "π/4"): r.execution_time for r in paper.metrics().itertuples()}
-    cells |= {
-        (r.n, "max_joint_diff", r.step_label): r.execution_time for r in paper.discretization().itertuples()
-    }
-    return pd.Series(cells, dtype=float).rename_axis(KEY)
-
-
 def shared_draws(runs: pd.DataFrame | None) -> SharedDraws | None:
     """Counts over ``runs`` (the paper's Step 3 per planner seed, ``paper_step3.csv``); None without runs."""
     if runs is None or runs.empty:
@@ -80,7 +72,7 @@ def shared_draws(runs: pd.DataFrame | None) -> SharedDraws | None:
     if missing:
         raise InputError(f"paper_step3 runs: missing columns {missing}")
     times = runs.pivot_table(index=KEY, columns="seed", values="execution_time", aggfunc="first")
-    theirs = paper_times().reindex(times.index)
+    theirs = paper.step3_times().reindex(times.index)
     median = times.median(axis=1)
     ok = np.isfinite(theirs) & np.isfinite(median)
     if not ok.any():

@@ -118,3 +118,12 @@ def test_targets_are_the_panel_csv():
     np.testing.assert_allclose(t[:, :3], tasks.positions, atol=1e-12)
     np.testing.assert_allclose(t[:, 3:], tasks.directions, atol=1e-12)
     np.testing.assert_allclose(airbus_panel().positions, tasks.positions, atol=1e-12)
+
+
+def test_the_step3_times_are_the_files_metric_and_discretisation_runs():
+    got = paper.step3_times()
+    assert got[(25, "max_joint_diff", "π/4")] == pytest.approx(19.700367, abs=1e-5)  # both studies' cell
+    assert got[(50, "max_joint_diff", "π/4")] == pytest.approx(36.127689, abs=1e-5)
+    assert got[(25, "euclidean", "π/4")] == pytest.approx(20.125383, abs=1e-5)  # the metric study
+    assert got[(25, "max_joint_diff", "π")] == pytest.approx(37.46347, abs=1e-4)  # the discretisation study
+    assert len(got) == 48  # 3 metrics and 6 steps at 6 sizes, the shared cell once

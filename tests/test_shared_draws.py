@@ -1,16 +1,13 @@
-"""How one planner seed moves every cell together: counts checked by hand on three of the paper's cells, the
-report's verdict on either side of our seeds' range, and bad input refused."""
+"""How one planner seed moves every cell together: counts checked by hand on three of the paper's cells
+(paper.step3_times: 19.70, 36.13 and 20.13 s), the report's verdict on either side of our seeds' range, and
+bad input refused."""
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from robotsp.errors import InputError
-from robotsp.shared_draws import SharedDraws, paper_times, shared_draws
-
-#: three cells of the paper's runs and their times in its file (s), read independently of paper_times
-CELLS = {(25, "max_joint_diff", "π/4"): 19.700367, (50, "max_joint_diff", "π/4"): 36.127689,
-         (25, "euclidean", "π/4"): 20.125383}  # fmt: skip
+from robotsp.shared_draws import SharedDraws, shared_draws
 
 
 def _runs(times: dict) -> pd.DataFrame:
@@ -18,13 +15,6 @@ def _runs(times: dict) -> pd.DataFrame:
     rows = [{"n": n, "metric": m, "step_label": s, "seed": k, "execution_time": t}
             for (n, m, s), ts in times.items() for k, t in enumerate(ts)]  # fmt: skip
     return pd.DataFrame(rows)
-
-
-def test_the_paper_times_are_the_files():
-    got = paper_times()
-    for cell, t in CELLS.items():
-        assert got[cell] == pytest.approx(t, abs=1e-5)
-    assert got[(25, "max_joint_diff", "π")] == pytest.approx(37.46347, abs=1e-4)  # the discretisation study
 
 
 def test_counts_by_hand():
