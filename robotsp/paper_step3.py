@@ -5,8 +5,7 @@
 plan makes the execution time infinite, as in the authors' script. OpenRAVE restarts the planner's and the
 smoother's random generators from a fixed seed (the planner parameters', 0 unless set) at every planning
 call, so one planner seed here fixes the draws of every leg and both its ways, as one run of the authors'
-script did. A reproduction
-tool: robotsp's own Step 3 is ``robotsp.step3``."""
+script did. A reproduction tool: robotsp's own Step 3 is ``robotsp.step3``."""
 
 from __future__ import annotations
 

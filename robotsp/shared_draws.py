@@ -52,10 +52,10 @@ class SharedDraws:
             "OpenRAVE restarts its planner's and smoother's random generators from a fixed seed (its planner "
             "parameters', 0 unless set) at every planning call, so one run of the paper's Step 3 draws the "
             "same numbers for every leg, and our runs of it do the same, one per planner seed "
-            "(`robotsp.paper_step3`). Whether those draws are "
-            f"lucky is then shared by every cell: over the {self.cells} cells where the paper's run and our "
-            f"median both finished, each of our seeds is slower than our median in {lo}–{hi} of them, and "
-            f"the paper's run in {self.paper_slower}. {self._verdict(lo, hi)}",
+            "(`robotsp.paper_step3`). Whether those draws are lucky is then shared by every cell: over the "
+            f"{self.cells} cells where the paper's run and our median both finished, each of our seeds is "
+            f"slower than our median in {lo}–{hi} of them, and the paper's run in {self.paper_slower}. "
+            f"{self._verdict(lo, hi)}",
             "",
             "| run | cells slower than our median |",
             "|---|---|",
